@@ -32,8 +32,17 @@ NGON = 32          # sides of the polygon standing in for the circles r = a and 
 @njit
 def vertex_normals_max(x, faces):
     """Unit vertex normals (N, 3) with Max's (1999) weights; exact for vertices on a sphere."""
+    return _vertex_normals_masked(x, faces, np.ones(faces.shape[0], np.bool_))
+
+
+@njit
+def _vertex_normals_masked(x, faces, fmask):
+    """:func:`vertex_normals_max` summing only faces with fmask[f] (normals of vertices whose
+    faces all have fmask set are exact; the others are not used by the caller)."""
     n = np.zeros((x.shape[0], 3))
     for f in range(faces.shape[0]):
+        if not fmask[f]:
+            continue
         for s in range(3):
             i = faces[f, s]
             j = faces[f, (s + 1) % 3]
@@ -54,12 +63,23 @@ def vertex_normals_max(x, faces):
 
 
 @njit
-def _triangle_curvature(x, faces):
-    vn = vertex_normals_max(x, faces)
-    kap = np.empty(faces.shape[0])
+def _triangle_curvature(x, faces, need):
+    """κ of the faces with need[f] (NaN elsewhere); vertex normals from the faces that touch a
+    vertex of a needed face, which is all the faces around those vertices."""
+    vmask = np.zeros(x.shape[0], np.bool_)
+    for f in range(faces.shape[0]):
+        if need[f]:
+            vmask[faces[f, 0]] = vmask[faces[f, 1]] = vmask[faces[f, 2]] = True
+    fmask = np.empty(faces.shape[0], np.bool_)
+    for f in range(faces.shape[0]):
+        fmask[f] = vmask[faces[f, 0]] or vmask[faces[f, 1]] or vmask[faces[f, 2]]
+    vn = _vertex_normals_masked(x, faces, fmask)
+    kap = np.full(faces.shape[0], np.nan)
     M = np.empty((3, 3))
     k = np.empty(3)
     for f in range(faces.shape[0]):
+        if not need[f]:
+            continue
         i0, i1, i2 = faces[f, 0], faces[f, 1], faces[f, 2]
         ax, ay, az = x[i1, 0] - x[i0, 0], x[i1, 1] - x[i0, 1], x[i1, 2] - x[i0, 2]
         bx, by, bz = x[i2, 0] - x[i0, 0], x[i2, 1] - x[i0, 1], x[i2, 2] - x[i0, 2]
@@ -96,13 +116,19 @@ def _triangle_curvature(x, faces):
     return kap
 
 
-def triangle_curvature(x, faces) -> np.ndarray:
+def triangle_curvature(x, faces, only=None) -> np.ndarray:
     """Signed curvature κ (F,) 1/µm of each triangle's encompassing sphere (> 0 convex).
 
-    x (N, 3) µm, faces (F, 3) int64 counter-clockwise from outside."""
+    x (N, 3) µm, faces (F, 3) int64 counter-clockwise from outside. ``only`` (face indices,
+    any shape) restricts the work to those faces (the contact candidates); the others are NaN."""
     x = np.ascontiguousarray(x, dtype=np.float64)
     faces = np.ascontiguousarray(faces, dtype=np.int64)
-    return _triangle_curvature(x, faces)
+    if only is None:
+        need = np.ones(len(faces), np.bool_)
+    else:
+        need = np.zeros(len(faces), np.bool_)
+        need[np.asarray(only, dtype=np.int64).ravel()] = True
+    return _triangle_curvature(x, faces, need)
 
 
 @njit
@@ -142,8 +168,12 @@ def polygon_area(P, n):
 @njit
 def clip_convex(P, n, C, m, out):
     """Sutherland–Hodgman: P[:n] ∩ C[:m] (C convex, CCW) into out; returns the vertex count."""
-    cur = np.empty((MAXV, 2))
-    nxt = np.empty((MAXV, 2))
+    return clip_convex_work(P, n, C, m, out, np.empty((MAXV, 2)), np.empty((MAXV, 2)))
+
+
+@njit
+def clip_convex_work(P, n, C, m, out, cur, nxt):
+    """:func:`clip_convex` with caller-owned (MAXV, 2) work arrays cur, nxt (hot loops)."""
     for i in range(n):
         cur[i, 0] = P[i, 0]
         cur[i, 1] = P[i, 1]
@@ -218,5 +248,6 @@ def fan_triangles(P, n, out):
 
 __all__ = [
     "triangle_curvature", "vertex_normals_max", "sphere_center", "polygon_area", "clip_convex",
+    "clip_convex_work",
     "ngon", "fan_triangles", "MAXV", "NGON",
 ]

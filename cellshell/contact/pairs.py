@@ -48,7 +48,7 @@ import numpy as np
 
 from cellshell._numba import njit
 from cellshell.contact.geometry import (
-    MAXV, NGON, clip_convex, fan_triangles, ngon, polygon_area, sphere_center,
+    MAXV, NGON, clip_convex, clip_convex_work, fan_triangles, ngon, polygon_area, sphere_center,
 )
 from cellshell.contact.maugis_dugdale import MODE_FULL, MODE_GEOMETRIC, STATE_NONE, md_pressure, md_state
 from cellshell.contact.quadrature import GAUSS7_BARY, GAUSS7_W
@@ -56,6 +56,7 @@ from cellshell.contact.quadrature import GAUSS7_BARY, GAUSS7_W
 _QB = GAUSS7_BARY.copy()
 _QW = GAUSS7_W.copy()
 N_RES = 20   # layout of the integration result vector, see _integrate_region
+N_SPHERE = 12   # columns of the per-face sphere table, see _face_sphere_into
 
 
 # ---------------------------------------------------------------- small helpers
@@ -74,21 +75,33 @@ def _bary(T, yx, yy, out, off):
 
 
 @njit
-def _frame(n):
-    """Two unit vectors t1, t2 with (t1, t2, n) right-handed orthonormal."""
+def _frame_into(n, t1, t2):
+    """Fill t1, t2 with unit vectors such that (t1, t2, n) is right-handed orthonormal."""
     ax = abs(n[0])
     ay = abs(n[1])
     az = abs(n[2])
-    e = np.zeros(3)
+    # t1 = n × e, e the axis along n's smallest component
     if ax <= ay and ax <= az:
-        e[0] = 1.0
+        t1[0], t1[1], t1[2] = 0.0, n[2], -n[1]
     elif ay <= az:
-        e[1] = 1.0
+        t1[0], t1[1], t1[2] = -n[2], 0.0, n[0]
     else:
-        e[2] = 1.0
-    t1 = np.cross(n, e)
-    t1 /= math.sqrt(t1[0] ** 2 + t1[1] ** 2 + t1[2] ** 2)
-    t2 = np.cross(n, t1)
+        t1[0], t1[1], t1[2] = n[1], -n[0], 0.0
+    l = math.sqrt(t1[0] ** 2 + t1[1] ** 2 + t1[2] ** 2)
+    t1[0] /= l
+    t1[1] /= l
+    t1[2] /= l
+    t2[0] = n[1] * t1[2] - n[2] * t1[1]
+    t2[1] = n[2] * t1[0] - n[0] * t1[2]
+    t2[2] = n[0] * t1[1] - n[1] * t1[0]
+
+
+@njit
+def _frame(n):
+    """Two unit vectors t1, t2 with (t1, t2, n) right-handed orthonormal."""
+    t1 = np.empty(3)
+    t2 = np.empty(3)
+    _frame_into(n, t1, t2)
     return t1, t2
 
 
@@ -103,12 +116,15 @@ def _project(x, tri, xc, t1, t2, T):
 
 
 @njit
-def _outside_disc(T, r):
-    """True if the bounding box of the 2D triangle T lies outside the disc of radius r."""
-    lox = min(T[0, 0], T[1, 0], T[2, 0])
-    hix = max(T[0, 0], T[1, 0], T[2, 0])
-    loy = min(T[0, 1], T[1, 1], T[2, 1])
-    hiy = max(T[0, 1], T[1, 1], T[2, 1])
+def _outside_disc(T, nT, r):
+    """True if the bounding box of the 2D polygon T[:nT] lies outside the disc of radius r."""
+    lox = hix = T[0, 0]
+    loy = hiy = T[0, 1]
+    for s in range(1, nT):
+        lox = min(lox, T[s, 0])
+        hix = max(hix, T[s, 0])
+        loy = min(loy, T[s, 1])
+        hiy = max(hiy, T[s, 1])
     dx = lox if lox > 0.0 else (-hix if hix < 0.0 else 0.0)
     dy = loy if loy > 0.0 else (-hiy if hiy < 0.0 else 0.0)
     return dx * dx + dy * dy >= r * r
@@ -445,7 +461,8 @@ def _face_sphere(x, tri, kap, kappa_min):
 
 @njit
 def _face_sphere_into(x, faces, f, kappa, kappa_min, S):
-    """S[f] = [C (3), R, κ (clamped), n (3)] for face f (scalar code, no allocation)."""
+    """S[f] = [C (3), R, κ (clamped), n (3), centroid g (3), ρ] for face f (scalar code, no
+    allocation); ρ = largest vertex distance from g, so the triangle lies in the ball (g, ρ)."""
     i0, i1, i2 = faces[f, 0], faces[f, 1], faces[f, 2]
     ax, ay, az = x[i1, 0] - x[i0, 0], x[i1, 1] - x[i0, 1], x[i1, 2] - x[i0, 2]
     bx, by, bz = x[i2, 0] - x[i0, 0], x[i2, 1] - x[i0, 1], x[i2, 2] - x[i0, 2]
@@ -471,6 +488,18 @@ def _face_sphere_into(x, faces, f, kappa, kappa_min, S):
     S[f, 5] = nx
     S[f, 6] = ny
     S[f, 7] = nz
+    gx = (x[i0, 0] + x[i1, 0] + x[i2, 0]) / 3.0
+    gy = (x[i0, 1] + x[i1, 1] + x[i2, 1]) / 3.0
+    gz = (x[i0, 2] + x[i1, 2] + x[i2, 2]) / 3.0
+    rho2 = 0.0
+    for v in (i0, i1, i2):
+        d2 = (x[v, 0] - gx) ** 2 + (x[v, 1] - gy) ** 2 + (x[v, 2] - gz) ** 2
+        if d2 > rho2:
+            rho2 = d2
+    S[f, 8] = gx
+    S[f, 9] = gy
+    S[f, 10] = gz
+    S[f, 11] = math.sqrt(rho2)
 
 
 # ---------------------------------------------------------------- the pair kernel
@@ -478,8 +507,9 @@ def _face_sphere_into(x, faces, f, kappa, kappa_min, S):
 def _cell_contact_kernel(x, faces, face_body, kappa, pairs, E_body, nu_body, w_mat, h0,
                          lam_n, lam_t, kappa_min, mode, F, node_area, node_normal,
                          fr_pairs, fr_blocks, pair_out):
-    """pair_out (P, 6): [state, δ, a, c, ∫p (nN, > 0 repulsive), A^c]; fr_* (9P, ...) filled
-    for active pairs (zero blocks otherwise)."""
+    """pair_out (P, 6): [state, δ, a, c, ∫p (nN, > 0 repulsive), A^c]; fr_* (9P, ...): the
+    9 friction blocks of the k-th active pair in rows 9k..9k+8. Returns the number of active
+    pairs."""
     npairs = pairs.shape[0]
     T1 = np.empty((3, 2))
     T2 = np.empty((3, 2))
@@ -488,13 +518,16 @@ def _cell_contact_kernel(x, faces, face_body, kappa, pairs, E_body, nu_body, w_m
     Q = np.empty((MAXV, 2))
     res = np.empty(N_RES)
     B = np.empty((3, 3))
-    S = np.empty((faces.shape[0], 8))
+    S = np.empty((faces.shape[0], N_SPHERE))
     done = np.zeros(faces.shape[0], np.bool_)
+    n = np.empty(3)
+    t1 = np.empty(3)
+    t2 = np.empty(3)
+    W1 = np.empty((MAXV, 2))
+    W2 = np.empty((MAXV, 2))
+    mu = np.empty(6)
+    n_active = 0
     for p in range(npairs):
-        for q in range(9):
-            fr_pairs[9 * p + q, 0] = 0
-            fr_pairs[9 * p + q, 1] = 0
-            fr_blocks[9 * p + q] = 0.0
         pair_out[p] = 0.0
         fa = pairs[p, 0]
         fb = pairs[p, 1]
@@ -519,29 +552,39 @@ def _cell_contact_kernel(x, faces, face_body, kappa, pairs, E_body, nu_body, w_m
             continue
         if nx * S[fb, 5] + ny * S[fb, 6] + nz * S[fb, 7] >= 0.0:
             continue
+        # exact early rejection: the projections on the plane ⊥ n lie in the discs (g_α, ρ_α)
+        # and (g_β, ρ_β); if those are disjoint, Q is empty
+        ex = S[fb, 8] - S[fa, 8]
+        ey = S[fb, 9] - S[fa, 9]
+        ez = S[fb, 10] - S[fa, 10]
+        en = ex * nx + ey * ny + ez * nz
+        rr = S[fa, 11] + S[fb, 11]
+        if ex * ex + ey * ey + ez * ez - en * en >= rr * rr:
+            continue
         RA = S[fa, 3]
         delta = RA + S[fb, 3] - dist
+        if mode == MODE_GEOMETRIC and delta <= -h0:     # beyond the geometric MD range
+            continue
+        n[0], n[1], n[2] = nx, ny, nz
+        CA = S[fa, :3]
+        # project about C_A: x_C − C_A ∥ n, so these are the coordinates about x_C as well
+        _frame_into(n, t1, t2)
+        _project(x, ta, CA, t1, t2, T1)
+        _project(x, tb, CA, t1, t2, T2)
+        _ccw_copy(T1, C1)
+        _ccw_copy(T2, C2)
+        nQ = clip_convex_work(C1, 3, C2, 3, Q, W1, W2)
+        if nQ < 3:
+            continue
         Rh = 1.0 / (S[fa, 4] + S[fb, 4])
         Eh = 1.0 / ((1.0 - nu_body[A] ** 2) / E_body[A] + (1.0 - nu_body[Bb] ** 2) / E_body[Bb])
         w = w_mat[A, Bb]
         st, a, c, _ = md_state(delta, Rh, Eh, w, h0, mode)
         if st == STATE_NONE:
             continue
-        n = np.empty(3)
-        n[0], n[1], n[2] = nx, ny, nz
-        CA = S[fa, :3]
+        if _outside_disc(Q, nQ, c):
+            continue
         sig0 = w / h0
-        xc = CA + (RA - 0.5 * delta) * n
-        t1, t2 = _frame(n)
-        _project(x, ta, xc, t1, t2, T1)
-        _project(x, tb, xc, t1, t2, T2)
-        if _outside_disc(T1, c) or _outside_disc(T2, c):
-            continue
-        _ccw_copy(T1, C1)
-        _ccw_copy(T2, C2)
-        nQ = clip_convex(C1, 3, C2, 3, Q)
-        if nQ < 3:
-            continue
         res[:] = 0.0
         _integrate_region(Q, nQ, a, c, Rh, Eh, sig0, T1, T2, res, 1.0)
         area = res[19]
@@ -564,7 +607,6 @@ def _cell_contact_kernel(x, faces, face_body, kappa, pairs, E_body, nu_body, w_m
             node_area[i] += res[12 + s]
             node_area[k] += res[15 + s]
         # friction weights μ (|p|-weighted barycentric), S24
-        mu = np.empty(6)
         for s in range(3):
             m1 = res[6 + s] if res[6 + s] > 0.0 else 0.0
             m2 = res[9 + s] if res[9 + s] > 0.0 else 0.0
@@ -579,16 +621,18 @@ def _cell_contact_kernel(x, faces, face_body, kappa, pairs, E_body, nu_body, w_m
             s1 = mu[0] + mu[1] + mu[2]
             s2 = mu[3] + mu[4] + mu[5]
         _friction_blocks(n, area, lam_n, lam_t, B)
-        q = 0
+        q = 9 * n_active
         for s in range(3):
             for u in range(3):
                 wik = (mu[s] / s1 + mu[3 + u] / s2) / 6.0
-                fr_pairs[9 * p + q, 0] = ta[s]
-                fr_pairs[9 * p + q, 1] = tb[u]
+                fr_pairs[q, 0] = ta[s]
+                fr_pairs[q, 1] = tb[u]
                 for r in range(3):
                     for v in range(3):
-                        fr_blocks[9 * p + q, r, v] = wik * B[r, v]
+                        fr_blocks[q, r, v] = wik * B[r, v]
                 q += 1
+        n_active += 1
+    return n_active
 
 
 @dataclass(frozen=True)
@@ -660,14 +704,13 @@ def cell_contact(x, faces, face_body, kappa_face, pairs, E_body, nu_body, w, h0,
     fr_pairs = np.empty((9 * P, 2), np.int64)
     fr_blocks = np.empty((9 * P, 3, 3))
     out = np.empty((P, 6))
-    _cell_contact_kernel(x, faces, face_body, kappa_face, pairs, E_body, nu_body, w_mat,
-                         float(h0), float(lambda_n), float(lambda_t), float(kappa_min),
-                         md_mode_code(md_mode), F,
-                         node_area, node_normal, fr_pairs, fr_blocks, out)
+    n_act = _cell_contact_kernel(x, faces, face_body, kappa_face, pairs, E_body, nu_body, w_mat,
+                                 float(h0), float(lambda_n), float(lambda_t), float(kappa_min),
+                                 md_mode_code(md_mode), F,
+                                 node_area, node_normal, fr_pairs, fr_blocks, out)
     active = out[:, 0] > 0
-    if fric is not None and active.any():
-        m = np.repeat(active, 9)
-        fric.add_pairs(fr_pairs[m], fr_blocks[m])
+    if fric is not None and n_act:
+        fric.add_pairs(fr_pairs[:9 * n_act], fr_blocks[:9 * n_act])
     return ContactStats(int(active.sum()), float(out[active, 5].sum()),
                         float(out[active, 4].sum()), out[:, 0].astype(np.int64), out[:, 1],
                         out[:, 2], out[:, 3], out[:, 4], out[:, 5])

@@ -55,8 +55,8 @@ class CellCellContact:
                    contact.lambda_t, contact.skin, R_max=R_max)
 
     def add(self, x, F, fb, t) -> None:
-        kappa = triangle_curvature(x, self.faces)
         pairs = self.detector.pairs(x, self.faces, self.face_body)
+        kappa = triangle_curvature(x, self.faces, only=pairs)
         self.node_area = np.zeros(len(x))
         self.node_normal = np.zeros((len(x), 3))
         self.stats = cell_contact(x, self.faces, self.face_body, kappa, pairs, self.E_body, self.nu_body,

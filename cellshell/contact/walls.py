@@ -32,7 +32,7 @@ from cellshell._numba import njit
 from cellshell.contact.geometry import MAXV, NGON, clip_convex, ngon
 from cellshell.contact.maugis_dugdale import STATE_NONE, md_state
 from cellshell.contact.pairs import (
-    N_RES, _ccw_copy, _face_sphere_into, _frame, _friction_blocks, _integrate_region,
+    N_RES, N_SPHERE, _ccw_copy, _face_sphere_into, _frame, _friction_blocks, _integrate_region,
     _project, md_mode_code,
 )
 
@@ -73,7 +73,7 @@ def _plane_kernel(x, faces, cand, kappa, face_E, face_nu, p0, nw, t1, t2, w_bg,
     res = np.empty(N_RES)
     B = np.empty((3, 3))
     mu = np.empty(3)
-    S = np.empty((faces.shape[0], 8))
+    S = np.empty((faces.shape[0], N_SPHERE))
     n = -nw
     for p in range(cand.shape[0]):
         f = cand[p]
@@ -146,7 +146,7 @@ def _bead_kernel(x, faces, cand, kappa, face_E, face_nu, b, Rb, Eb, nub, w, h0, 
     B = np.empty((3, 3))
     mu = np.empty(3)
     kb = 1.0 / Rb
-    S = np.empty((faces.shape[0], 8))
+    S = np.empty((faces.shape[0], N_SPHERE))
     inv_Eb = 0.0 if not math.isfinite(Eb) else (1.0 - nub * nub) / Eb
     for p in range(cand.shape[0]):
         f = cand[p]

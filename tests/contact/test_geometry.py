@@ -25,6 +25,18 @@ def test_curvature_sphere_on_icosphere(nv, R):
     assert np.max(np.abs(kap * R - 1.0)) < 1e-10         # what Max's normals actually give
 
 
+def test_curvature_of_a_face_subset_matches_the_full_pass():
+    m = icosphere(642, 2.0)
+    rng = np.random.default_rng(0)
+    x = m.vertices * (1.0 + 0.05 * rng.standard_normal((len(m.vertices), 1)))
+    full = triangle_curvature(x, m.faces)
+    only = rng.choice(len(m.faces), 40, replace=False).reshape(20, 2)   # shaped like pairs
+    sub = triangle_curvature(x, m.faces, only=only)
+    assert np.array_equal(sub[only.ravel()], full[only.ravel()])
+    rest = np.setdiff1d(np.arange(len(m.faces)), only)
+    assert np.isnan(sub[rest]).all()
+
+
 def test_curvature_sign_and_ellipsoid():
     m = icosphere(642, 1.0)
     inv = m.faces[:, ::-1]                               # inside-out: concave

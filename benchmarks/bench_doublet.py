@@ -1,0 +1,86 @@
+"""Benchmark: time per step of an adhering doublet (issue #3), split into detection, contact
+forces, other forces, assembly and PCG.
+
+Two Table 1 cells (``configs/adhere.yaml``, 2×2562 vertices by default) adhere for
+``--settle`` s of simulated time; then ``--steps`` steps are timed. Each part is timed with
+the same calls :class:`cellshell.contact.term.CellCellContact` and
+:class:`cellshell.solver.integrate.Simulation` make, so the parts add up to the step.
+
+Run:  python benchmarks/bench_doublet.py [--vertices 2562] [--settle 1.0] [--steps 300]
+(prints ms per step; numba compiles on the first call and is cached afterwards)
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+from cellshell.config import load_config
+from cellshell.contact import cell_contact, triangle_curvature
+from cellshell.experiments.adhere import setup_doublet
+from cellshell.solver.friction import FrictionBuilder
+from cellshell.solver.integrate import Simulation, State
+from cellshell.solver.pcg import pcg
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--vertices", type=int, default=2562)
+    ap.add_argument("--settle", type=float, default=1.0, help="s of adhesion before timing")
+    ap.add_argument("--steps", type=int, default=300)
+    args = ap.parse_args()
+    cfg = load_config("configs/adhere.yaml", [f"mesh.vertices={args.vertices}"])
+    a, b, contact, x = setup_doublet(cfg)
+    sim = Simulation.from_config([a, b, contact], cfg.solver)
+    st = State(x, np.zeros_like(x))
+    while st.t < args.settle:
+        st = sim.step(st)
+    T = dict.fromkeys(["detection", "curvature", "contact forces", "other forces", "assembly",
+                       "PCG", "update"], 0.0)
+    clk = time.perf_counter
+    n_pairs = n_active = cg = 0
+    t_all = clk()
+    for _ in range(args.steps):
+        x = st.x
+        F = np.zeros_like(x)
+        fb = FrictionBuilder(len(x))
+        t0 = clk()
+        a.add(x, F, fb, st.t)
+        b.add(x, F, fb, st.t)
+        t1 = clk()
+        pairs = contact.detector.pairs(x, contact.faces, contact.face_body)
+        t2 = clk()
+        kappa = triangle_curvature(x, contact.faces, only=pairs)
+        t3 = clk()
+        contact.node_area = np.zeros(len(x))
+        contact.node_normal = np.zeros((len(x), 3))
+        s = cell_contact(x, contact.faces, contact.face_body, kappa, pairs, contact.E_body,
+                         contact.nu_body, contact.w, contact.h0, contact.lambda_n, contact.lambda_t,
+                         F=F, fric=fb, node_area=contact.node_area, node_normal=contact.node_normal,
+                         md_mode=contact.md_mode, kappa_min=contact.kappa_min)
+        t4 = clk()
+        L = fb.build()
+        t5 = clk()
+        v, it, _ = pcg(L, F, st.v, sim.F_res, sim.max_cg_iter)
+        t6 = clk()
+        st = State(x + sim.dt * v, v, st.t + sim.dt, st.step + 1)
+        t7 = clk()
+        for k, dt in zip(T, (t2 - t1, t3 - t2, t4 - t3, t1 - t0, t5 - t4, t6 - t5, t7 - t6)):
+            T[k] += dt
+        n_pairs += len(pairs)
+        n_active += s.n_active
+        cg += it
+    total = clk() - t_all
+    n = args.steps
+    A = 0.5 * (contact.contact_area(a) + contact.contact_area(b))
+    print(f"doublet 2×{args.vertices} vertices after {args.settle:g} s: R_c = {np.sqrt(A / np.pi):.2f} µm, "
+          f"{n_pairs / n:.0f} candidate / {n_active / n:.0f} active pairs, {cg / n:.1f} CG iterations")
+    for k, v in T.items():
+        print(f"  {k:15s} {1e3 * v / n:7.3f} ms")
+    print(f"  {'total':15s} {1e3 * total / n:7.3f} ms per step (target ≤ 4 ms)")
+
+
+if __name__ == "__main__":
+    main()
