@@ -114,6 +114,8 @@ class ContactParams(_Section):
     skin: Quantity("um", gt=0) = _f(0.1, "Verlet skin of contact detection (beyond h0)")
     R_max: Quantity("um", gt=0) | None = _f(
         None, "largest curvature-sphere radius of a cortex triangle (null = the cell radius R)")
+    quadrature: Literal["exact", "gauss7"] = _f(
+        "exact", "pair integration: exact edge integrals, or gauss7 (the paper's 7-point rule)")
 
 
 class MeshParams(_Section):

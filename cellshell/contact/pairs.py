@@ -439,6 +439,27 @@ def _integrate_region_gauss7(Q, nQ, a, c, R, E, sig0, T1, T2, res, sign):
                         res[18] += (p + sig0) * wq
 
 
+QUAD_EXACT, QUAD_GAUSS7 = 0, 1
+
+
+def quadrature_code(quadrature) -> int:
+    """"exact" → QUAD_EXACT (edge-integral form, the default), "gauss7" → QUAD_GAUSS7 (the
+    paper's 7-point rule on a fan of the polygon)."""
+    codes = {"exact": QUAD_EXACT, "gauss7": QUAD_GAUSS7}
+    if quadrature not in codes:
+        raise ValueError(f"quadrature must be one of {sorted(codes)}")
+    return codes[quadrature]
+
+
+@njit
+def integrate_pair(quad, Q, nQ, a, c, R, E, sig0, T1, T2, res, sign):
+    """:func:`_integrate_region` (quad = QUAD_EXACT) or :func:`_integrate_region_gauss7`."""
+    if quad == QUAD_GAUSS7:
+        _integrate_region_gauss7(Q, nQ, a, c, R, E, sig0, T1, T2, res, sign)
+    else:
+        _integrate_region(Q, nQ, a, c, R, E, sig0, T1, T2, res, sign)
+
+
 @njit
 def _friction_blocks(n, area, lam_n, lam_t, B):
     for r in range(3):
@@ -505,7 +526,7 @@ def _face_sphere_into(x, faces, f, kappa, kappa_min, S):
 # ---------------------------------------------------------------- the pair kernel
 @njit
 def _cell_contact_kernel(x, faces, face_body, kappa, pairs, E_body, nu_body, w_mat, h0,
-                         lam_n, lam_t, kappa_min, mode, F, node_area, node_normal,
+                         lam_n, lam_t, kappa_min, mode, quad, F, node_area, node_normal,
                          fr_pairs, fr_blocks, pair_out):
     """pair_out (P, 6): [state, δ, a, c, ∫p (nN, > 0 repulsive), A^c]; fr_* (9P, ...): the
     9 friction blocks of the k-th active pair in rows 9k..9k+8. Returns the number of active
@@ -586,7 +607,7 @@ def _cell_contact_kernel(x, faces, face_body, kappa, pairs, E_body, nu_body, w_m
             continue
         sig0 = w / h0
         res[:] = 0.0
-        _integrate_region(Q, nQ, a, c, Rh, Eh, sig0, T1, T2, res, 1.0)
+        integrate_pair(quad, Q, nQ, a, c, Rh, Eh, sig0, T1, T2, res, 1.0)
         area = res[19]
         if area <= 1e-12 * c * c:       # polygon outside the interaction disc (up to rounding)
             continue
@@ -670,7 +691,8 @@ def _as_body_matrix(w, n_bodies):
 
 def cell_contact(x, faces, face_body, kappa_face, pairs, E_body, nu_body, w, h0,
                  lambda_n=0.0, lambda_t=0.0, F=None, fric=None, node_area=None,
-                 node_normal=None, kappa_min=1e-3, md_mode="geometric") -> ContactStats:
+                 node_normal=None, kappa_min=1e-3, md_mode="geometric",
+                 quadrature="exact") -> ContactStats:
     """MD contact forces between triangles of different bodies (S1–S6, S23–S25).
 
     x (N, 3) µm; faces (F, 3) int64 global node indices; face_body (F,) int64;
@@ -678,7 +700,8 @@ def cell_contact(x, faces, face_body, kappa_face, pairs, E_body, nu_body, w, h0,
     (:class:`ContactDetector`); E_body (n_bodies,) kPa, nu_body (n_bodies,); w nN/µm scalar or
     (n_bodies, n_bodies); h0 µm; lambda_n, lambda_t kPa·s/µm; kappa_min 1/µm (curvature floor);
     md_mode "geometric" (a = √(R̂δ), c from MD1; default) or "full" (a, c from MD1–MD3), see
-    :mod:`.maugis_dugdale`.
+    :mod:`.maugis_dugdale`; quadrature "exact" (edge integrals, default) or "gauss7" (the
+    paper's 7-point rule, see the module docstring).
     Adds into F (N, 3) nN, node_area (N,) µm², node_normal (N, 3) µm² (area-weighted, towards the
     other body, not normalised) and fric (a FrictionBuilder; pair blocks nN·s/µm) when given.
     """
@@ -706,7 +729,7 @@ def cell_contact(x, faces, face_body, kappa_face, pairs, E_body, nu_body, w, h0,
     out = np.empty((P, 6))
     n_act = _cell_contact_kernel(x, faces, face_body, kappa_face, pairs, E_body, nu_body, w_mat,
                                  float(h0), float(lambda_n), float(lambda_t), float(kappa_min),
-                                 md_mode_code(md_mode), F,
+                                 md_mode_code(md_mode), quadrature_code(quadrature), F,
                                  node_area, node_normal, fr_pairs, fr_blocks, out)
     active = out[:, 0] > 0
     if fric is not None and n_act:

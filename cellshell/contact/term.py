@@ -18,7 +18,8 @@ class CellCellContact:
     """MD contact among ``cells`` (a list of :class:`cellshell.model.Cell` in one node array).
 
     E_cc kPa and nu_cc: contact stiffness of each cell (Ê from S2); w nN/µm; h0 µm; lambda_n,
-    lambda_t kPa·s/µm (S25); skin µm. Candidate pairs are searched within h0 + ``overlap`` (µm):
+    lambda_t kPa·s/µm (S25); skin µm; quadrature "exact" | "gauss7" (:mod:`.pairs`). Candidate
+    pairs are searched within h0 + ``overlap`` (µm):
     two overlapping surfaces have interacting triangles up to δ apart.
 
     ``R_max`` (µm) caps each triangle's curvature-sphere radius (the kernels' κ floor is
@@ -32,7 +33,7 @@ class CellCellContact:
 
     def __init__(self, cells, E_cc: float, nu_cc: float, w: float, h0: float, lambda_n: float,
                  lambda_t: float, skin: float = 0.1, md_mode: str = "geometric", overlap: float = 0.5,
-                 R_max: float = 1e3):
+                 R_max: float = 1e3, quadrature: str = "exact"):
         self.cells = cells
         self.faces = np.ascontiguousarray(np.concatenate([c.faces for c in cells]))
         self.face_body = np.concatenate([np.full(len(c.faces), b, np.int64) for b, c in enumerate(cells)])
@@ -40,7 +41,7 @@ class CellCellContact:
         self.nu_body = np.full(len(cells), float(nu_cc))
         self.w, self.h0 = float(w), float(h0)
         self.lambda_n, self.lambda_t = float(lambda_n), float(lambda_t)
-        self.md_mode = md_mode
+        self.md_mode, self.quadrature = md_mode, quadrature
         self.kappa_min = 1.0 / float(R_max)
         self.detector = ContactDetector(margin=self.h0 + overlap, skin=skin)
         n = sum(c.n for c in cells)
@@ -52,7 +53,7 @@ class CellCellContact:
     def from_config(cls, cells, contact) -> "CellCellContact":
         R_max = contact.R_max if contact.R_max is not None else cells[0].material.R
         return cls(cells, contact.E_cc, contact.nu_cc, contact.w, contact.h0, contact.lambda_n,
-                   contact.lambda_t, contact.skin, R_max=R_max)
+                   contact.lambda_t, contact.skin, R_max=R_max, quadrature=contact.quadrature)
 
     def add(self, x, F, fb, t) -> None:
         pairs = self.detector.pairs(x, self.faces, self.face_body)
@@ -62,7 +63,8 @@ class CellCellContact:
         self.stats = cell_contact(x, self.faces, self.face_body, kappa, pairs, self.E_body, self.nu_body,
                                   self.w, self.h0, self.lambda_n, self.lambda_t, F=F, fric=fb,
                                   node_area=self.node_area, node_normal=self.node_normal,
-                                  md_mode=self.md_mode, kappa_min=self.kappa_min)
+                                  md_mode=self.md_mode, kappa_min=self.kappa_min,
+                                  quadrature=self.quadrature)
 
     def contact_area(self, cell) -> float:
         """A_c of one cell: the sum of its nodes' contact areas (µm²)."""

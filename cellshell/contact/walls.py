@@ -32,8 +32,8 @@ from cellshell._numba import njit
 from cellshell.contact.geometry import MAXV, NGON, clip_convex, ngon
 from cellshell.contact.maugis_dugdale import STATE_NONE, md_state
 from cellshell.contact.pairs import (
-    N_RES, N_SPHERE, _ccw_copy, _face_sphere_into, _frame, _friction_blocks, _integrate_region,
-    _project, md_mode_code,
+    N_RES, N_SPHERE, _ccw_copy, _face_sphere_into, _frame, _friction_blocks, integrate_pair,
+    _project, md_mode_code, quadrature_code,
 )
 
 
@@ -63,7 +63,7 @@ def _apply_face(tri, res, n, sgn_normal, F, node_area, node_normal):
 
 @njit
 def _plane_kernel(x, faces, cand, kappa, face_E, face_nu, p0, nw, t1, t2, w_bg,
-                  ptype, pgeom, pw, h0, lam_n, lam_t, kappa_min, mode, F, node_area, node_normal,
+                  ptype, pgeom, pw, h0, lam_n, lam_t, kappa_min, mode, quad, F, node_area, node_normal,
                   d_nodes, d_blocks, out):
     T1 = np.empty((3, 2))
     C1 = np.empty((3, 2))
@@ -98,7 +98,7 @@ def _plane_kernel(x, faces, cand, kappa, face_E, face_nu, p0, nw, t1, t2, w_bg,
         res[:] = 0.0
         st, a, c, _ = md_state(delta, RA, Eh, w_bg, h0, mode)
         if st != STATE_NONE:
-            _integrate_region(C1, 3, a, c, RA, Eh, w_bg / h0, T1, T1, res, 1.0)
+            integrate_pair(quad, C1, 3, a, c, RA, Eh, w_bg / h0, T1, T1, res, 1.0)
         # patch origin offset in the x_C-centred frame
         ou = (p0[0] - xc[0]) * t1[0] + (p0[1] - xc[1]) * t1[1] + (p0[2] - xc[2]) * t1[2]
         ov = (p0[0] - xc[0]) * t2[0] + (p0[1] - xc[1]) * t2[1] + (p0[2] - xc[2]) * t2[2]
@@ -120,9 +120,9 @@ def _plane_kernel(x, faces, cand, kappa, face_E, face_nu, p0, nw, t1, t2, w_bg,
                 continue
             st2, a2, c2, _ = md_state(delta, RA, Eh, pw[k], h0, mode)
             if st2 != STATE_NONE:
-                _integrate_region(Qp, nq, a2, c2, RA, Eh, pw[k] / h0, T1, T1, res, 1.0)
+                integrate_pair(quad, Qp, nq, a2, c2, RA, Eh, pw[k] / h0, T1, T1, res, 1.0)
             if st != STATE_NONE:
-                _integrate_region(Qp, nq, a, c, RA, Eh, w_bg / h0, T1, T1, res, -1.0)
+                integrate_pair(quad, Qp, nq, a, c, RA, Eh, w_bg / h0, T1, T1, res, -1.0)
         area = res[19]
         if area <= 1e-12 * RA * h0:     # nothing within the interaction discs (up to rounding)
             continue
@@ -139,7 +139,7 @@ def _plane_kernel(x, faces, cand, kappa, face_E, face_nu, p0, nw, t1, t2, w_bg,
 
 @njit
 def _bead_kernel(x, faces, cand, kappa, face_E, face_nu, b, Rb, Eb, nub, w, h0, lam_n, lam_t,
-                 kappa_min, mode, F, node_area, node_normal, fr_pairs, fr_blocks, out):
+                 kappa_min, mode, quad, F, node_area, node_normal, fr_pairs, fr_blocks, out):
     T1 = np.empty((3, 2))
     C1 = np.empty((3, 2))
     res = np.empty(N_RES)
@@ -178,7 +178,7 @@ def _bead_kernel(x, faces, cand, kappa, face_E, face_nu, b, Rb, Eb, nub, w, h0, 
         _project(x, tri, xc, t1, t2, T1)
         _ccw_copy(T1, C1)
         res[:] = 0.0
-        _integrate_region(C1, 3, a, c, Rh, Eh, w / h0, T1, T1, res, 1.0)
+        integrate_pair(quad, C1, 3, a, c, Rh, Eh, w / h0, T1, T1, res, 1.0)
         area = res[19]
         if area <= 1e-12 * c * c:
             continue
@@ -218,11 +218,13 @@ class Plane:
 
     patches: list of dicts {"rect": (u0, v0, u1, v1), "w": w} or {"disc": (uc, vc, r), "w": w}
     in the plane frame (µm, nN/µm). w_background nN/µm (default 0). h0 µm; lambda_n, lambda_t
-    kPa·s/µm (S25); md_mode "geometric" | "full" (see :mod:`.maugis_dugdale`)."""
+    kPa·s/µm (S25); md_mode "geometric" | "full" (see :mod:`.maugis_dugdale`); quadrature
+    "exact" | "gauss7" (see :mod:`.pairs`)."""
 
     def __init__(self, point, normal, patches=(), w_background=0.0, h0=0.05, lambda_n=0.0,
-                 lambda_t=0.0, kappa_min=1e-3, md_mode="geometric"):
+                 lambda_t=0.0, kappa_min=1e-3, md_mode="geometric", quadrature="exact"):
         self.mode = md_mode_code(md_mode)
+        self.quad = quadrature_code(quadrature)
         self.p0 = np.asarray(point, float).copy()
         nw = np.asarray(normal, float)
         self.nw = nw / np.linalg.norm(nw)
@@ -262,7 +264,7 @@ class Plane:
         out = np.empty((P, 4))
         _plane_kernel(x, faces, cand, kappa_face, face_E, face_nu, self.p0, self.nw, self.t1,
                       self.t2, self.w_background, self.ptype, self.pgeom, self.pw, self.h0,
-                      self.lambda_n, self.lambda_t, self.kappa_min, self.mode, F, node_area,
+                      self.lambda_n, self.lambda_t, self.kappa_min, self.mode, self.quad, F, node_area,
                       node_normal, dn, db, out)
         if fric is not None:
             m = np.repeat(out[:, 0] > 0, 3)
@@ -288,11 +290,13 @@ class Plates:
 class Bead:
     """Rigid (or elastic) sphere of radius R µm centred at global node ``node``.
 
-    E kPa (inf rigid), nu, w nN/µm, h0 µm, lambda_n/lambda_t kPa·s/µm."""
+    E kPa (inf rigid), nu, w nN/µm, h0 µm, lambda_n/lambda_t kPa·s/µm; md_mode and quadrature
+    as for :class:`Plane`."""
 
     def __init__(self, node, R, w=0.0, h0=0.05, E=math.inf, nu=0.0, lambda_n=0.0,
-                 lambda_t=0.0, kappa_min=1e-3, md_mode="geometric"):
+                 lambda_t=0.0, kappa_min=1e-3, md_mode="geometric", quadrature="exact"):
         self.mode = md_mode_code(md_mode)
+        self.quad = quadrature_code(quadrature)
         self.node, self.R = int(node), float(R)
         self.w, self.h0, self.E, self.nu = float(w), float(h0), float(E), float(nu)
         self.lambda_n, self.lambda_t, self.kappa_min = float(lambda_n), float(lambda_t), kappa_min
@@ -310,7 +314,7 @@ class Bead:
         out = np.empty((P, 4))
         _bead_kernel(x, faces, cand, kappa_face, face_E, face_nu, self.node, self.R, self.E,
                      self.nu, self.w, self.h0, self.lambda_n, self.lambda_t, self.kappa_min,
-                     self.mode, F, node_area, node_normal, fp, fb, out)
+                     self.mode, self.quad, F, node_area, node_normal, fp, fb, out)
         if fric is not None:
             m = np.repeat(out[:, 0] > 0, 3)
             if m.any():

@@ -141,6 +141,33 @@ def test_hertz_two_icospheres(delta):
     assert np.all(st.load >= -1e-12 * st.load.max())
 
 
+def test_paper_quadrature_option_gauss7():
+    """quadrature="gauss7" (the paper's 7-point rule) through the whole kernel: Hertz between two
+    rigid icospheres within the 5 % of the issue, third law to rounding, and the adhesive
+    doublet load within a few % of the exact edge integrals."""
+    R, E, nu, delta = 6.0, 1.0, 1 / 3, 0.03
+    x, faces, fb = _two_spheres(2562, R, delta)
+    kap = triangle_curvature(x, faces)
+    pairs = find_pairs(x, faces, fb, 0.05 + 2 * delta)
+    F, _ = cell_contact_forces(x, faces, fb, kap, pairs, [E, E], [nu, nu], 0.0, 0.05,
+                               quadrature="gauss7")
+    ref = 4 / 3 * E / (2 * (1 - nu ** 2)) * math.sqrt(R / 2) * delta ** 1.5
+    assert -F[: len(x) // 2, 0].sum() == pytest.approx(ref, rel=0.05)
+    x, faces, fb = _two_spheres(642, 5.0, 0.15, seed=3, noise=0.02)
+    kap = triangle_curvature(x, faces)
+    pairs = find_pairs(x, faces, fb, 0.3)
+    loads = {}
+    for q in ("exact", "gauss7"):
+        F, st = cell_contact_forces(x, faces, fb, kap, pairs, [2.0, 1.0], [0.3, 0.4], 0.4, 0.05,
+                                    quadrature=q)
+        assert np.abs(F.sum(0)).max() < 1e-13 * np.abs(F).sum()
+        loads[q] = st.total_load
+    assert loads["gauss7"] == pytest.approx(loads["exact"], rel=0.05)
+    with pytest.raises(ValueError, match="quadrature"):
+        cell_contact_forces(x, faces, fb, kap, pairs, [2.0, 1.0], [0.3, 0.4], 0.4, 0.05,
+                            quadrature="simpson")
+
+
 @pytest.mark.parametrize("mode", ["geometric", "full"])
 def test_newton_third_law_and_zero_torque(mode):
     """Perturbed, rotated icospheres pressed with adhesion: ΣF = 0 and Σx×F = 0 to rounding."""
