@@ -30,8 +30,13 @@ def main() -> None:
     ap.add_argument("--vertices", type=int, default=2562)
     ap.add_argument("--settle", type=float, default=1.0, help="s of adhesion before timing")
     ap.add_argument("--steps", type=int, default=300)
+    ap.add_argument("--F-res", type=float, default=None, help="CG tolerance, nN (default: config)")
+    ap.add_argument("--cold", action="store_true", help="start CG from v = 0, not the last v")
     args = ap.parse_args()
-    cfg = load_config("configs/adhere.yaml", [f"mesh.vertices={args.vertices}"])
+    over = [f"mesh.vertices={args.vertices}"]
+    if args.F_res is not None:
+        over.append(f"solver.F_res={args.F_res}")
+    cfg = load_config("configs/adhere.yaml", over)
     a, b, contact, x = setup_doublet(cfg)
     sim = Simulation.from_config([a, b, contact], cfg.solver)
     st = State(x, np.zeros_like(x))
@@ -63,7 +68,7 @@ def main() -> None:
         t4 = clk()
         L = fb.build()
         t5 = clk()
-        v, it, _ = pcg(L, F, st.v, sim.F_res, sim.max_cg_iter)
+        v, it, _ = pcg(L, F, 0.0 * st.v if args.cold else st.v, sim.F_res, sim.max_cg_iter)
         t6 = clk()
         st = State(x + sim.dt * v, v, st.t + sim.dt, st.step + 1)
         t7 = clk()
@@ -75,6 +80,7 @@ def main() -> None:
     total = clk() - t_all
     n = args.steps
     A = 0.5 * (contact.contact_area(a) + contact.contact_area(b))
+    print(f"F_res {1e3 * sim.F_res:g} pN, {'cold' if args.cold else 'warm'} start")
     print(f"doublet 2×{args.vertices} vertices after {args.settle:g} s: R_c = {np.sqrt(A / np.pi):.2f} µm, "
           f"{n_pairs / n:.0f} candidate / {n_active / n:.0f} active pairs, {cg / n:.1f} CG iterations")
     for k, v in T.items():

@@ -197,6 +197,8 @@ class DPAConfig(_Section):
         0.9, "A_c/A_c0 below which the pull-off ramp slows down (quasi-static F_s)")
     slow_factor: Quantity("", gt=0, le=1) = _f(
         1.0, "ramp-rate factor once A_c < slow_fraction·A_c0 (1 = the paper's single ramp)")
+    F_res: Quantity("nN", gt=0) = _f(
+        0.0005, "CG tolerance while pulling, 0.5 pN: below the pull per node (solver.F_res: adhesion)")
 
 
 class Config(_Section):

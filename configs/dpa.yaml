@@ -28,3 +28,4 @@ dpa:
   mode: pulloff       # configuration A: force ramp until the doublet ruptures
   rate: "0.25 nN/s"   # dF/dt (supplement text; Table S2)
   F_max: 50.0         # nN, ramp limit (well above 2·pi·R̂·w ≈ 9.4 nN)
+  F_res: "0.5 pN"     # CG tolerance while pulling: below the pull per node (see cellshell/experiments/dpa.py)

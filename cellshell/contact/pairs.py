@@ -11,7 +11,10 @@ For a candidate pair (α of body A, β of body B), with κ the triangle curvatur
 2. (state, a, c) from the MD law (:mod:`.maugis_dugdale`, ``md_mode``) for δ.
 3. Contact point x_C = C_α + (R_α − δ/2) n (mid-plane of the overlap or gap, on the line of
    centres). Both triangles are projected on the plane through x_C normal to n (S6 projection),
-   Q = proj α ∩ proj β (convex clipping).
+   Q = proj α ∩ proj β (convex clipping). Cheap exact rejections come first, in this order:
+   facing test, disjoint bounding discs (each triangle lies in the ball about its centroid
+   through its farthest vertex), empty Q, then the MD state, then Q outside the disc r < c.
+   In a flattened doublet contact ~3/4 of the candidate pairs end at the bounding discs.
 4. p(r) of S1–S3 about x_C is integrated over Q exactly up to 8-point Gauss–Legendre on the
    polygon edges: for a radial p the area integrals ∫_Q p dA and ∫_Q p y dA reduce (divergence
    theorem) to edge integrals of the closed-form cumulative G(r) = ∫_0^r p s ds, with each edge
@@ -19,10 +22,13 @@ For a candidate pair (α of body A, β of body B), with κ the triangle curvatur
    7-point rule on sub-triangles: S3's interior traction, −(2σ0/π)·atan(√((c²−a²)/(a²−r²))),
    has a boundary layer of width ~(c−a) at r = a; for c/a = 1.01 a fan with 2×2-subdivided
    7-point triangles missed the Dugdale load by 3–6 %, while the edge form is exact to 1e-9
-   (Hertz alone: 0.25 % vs 1e-13). :func:`_integrate_region_gauss7` (the 7-point version, with
-   the discontinuities at a and c put on polygon edges by equal-area 32-gons) is kept for that
-   comparison in the tests. Weighted quadrature areas A_q of S5–S6 are thus replaced by the
-   exact moments.
+   (Hertz alone: 0.25 % vs 1e-13). The paper's rule is available end to end as
+   ``quadrature="gauss7"`` (config ``contact.quadrature``; :func:`_integrate_region_gauss7`,
+   the discontinuities at a and c put on polygon edges by equal-area 32-gons). Decision: the
+   default stays "exact", because the issue's own 1 % test of the S3 integral fails for the
+   7-point rule in thin Dugdale zones, and the exact form is also faster (0.27 against
+   0.38 ms for a 642-vertex adhesive pair of spheres); on that pair the two totals differ by
+   0.4 %. Weighted quadrature areas A_q of S5–S6 are thus replaced by the exact moments.
 5. Nodal forces, S5–S6: f_i = −(∫_Q p λ_i^α dA) n on α and f_k = +(∫_Q p λ_k^β dA) n on β, λ the
    barycentric coordinates in each projected triangle. This is the unique solution of S5–S6
    (Σ_i λ_i = 1 and Σ_i λ_i y_i = y reproduce the net force and the moment), = F·λ_i(x_P) with

@@ -11,6 +11,23 @@ vertices), hence a window of seconds. A doublet that
 has not settled by ``adhere.max_time`` ends ``not_reached``; one that never touches has
 A_c = 0 and ends ``not_reached`` too. Reported: A_c (µm²), R_c = √(A_c/π) (µm), both cells'
 areas, steps, wall time.
+
+Measured spreading (Table 1 doublet, w = 0.5 nN/µm, R_c after the given simulated time):
+
+=========  ===============================================================================
+vertices   R_c (µm)
+=========  ===============================================================================
+642        1.64 at 0.5 s, unchanged up to 30 s (3.27 with h0 = 0.2 µm instead of 50 nm)
+2562       1.65 at 1 s, 2.06 from 3 to 7 s, 2.47 at 10 s, 2.71 at 16–29 s, 2.86 at 80 s
+10242      1.80 at 1 s, 2.37 at 3 s, 2.70 at 6 s, 3.12 at 10 s, 3.17 at 12 s
+=========  ===============================================================================
+
+The paper's Fig. 6 implies R_c ≈ 5 µm (w = 0.6, 10242 vertices). The front is lattice
+trapped: h0 = 50 nm is ~1/10 of an edge, the triangles next to a flattened contact leave it
+at a kink (25° at 642 vertices, first free ring 185 nm = 3.7 h0 away), and only the sliver of
+those triangles within h0 feels the Dugdale traction, so a ring joins only when slow viscous
+shape change has brought it close. R_c therefore depends on h0 and on the mesh, and a
+"steady" contact at 2562 vertices is the plateau the window happens to see.
 """
 
 from __future__ import annotations

@@ -11,10 +11,24 @@ over the nodes (Supporting Material):
   that moment (the ramp is slow against the rapid detachment, so F_s is the pull-off force
   within the ramp's resolution). Optionally, once A_c falls below ``dpa.slow_fraction``·A_c0 (the
   contact starts to give way) the ramp continues at ``dpa.slow_factor``·rate (default 1: the
-  paper's single ramp). Measured at 642 vertices (Table S2, κ = 0.73, γ = 0): F_s = 9.47, 8.99,
-  8.36, 7.98 nN at 1, 0.5, 0.25, 0.125 nN/s — the peeling creeps, so F_s is not yet quasi-static
-  even at the paper's rate, and the slowed final ramp does not remove that (issue 5). Reported:
-  F_s nN, F̄_s = F_s/(πR̂w), κ = t_c·√(E_c/(R̂w)) (DESIGN.md), R_c0, and the F–R_c history.
+  paper's single ramp). Reported: F_s nN, F̄_s = F_s/(πR̂w), κ = t_c·√(E_c/(R̂w)) (DESIGN.md),
+  R_c0, and the F–R_c history.
+  CG tolerance while pulling, ``dpa.F_res`` = 0.5 pN, not the 5 pN of Tables S2–S3: the PCG
+  starts from the last velocity and stops when every force residual is below F_res, so a node
+  keeps its last velocity for as long as its force imbalance stays under F_res. The pull per
+  node, F/N_free, is ~10 pN at 642 vertices and ~2.5 pN at 2562 just before rupture, i.e. of
+  the order of 5 pN; at 5 pN a κ = 0.73 doublet (Table S2, 642 vertices) held at 6 nN crept
+  apart and ruptured after 57 s, while at 0.5 pN and at 0.05 pN it held for 80 s with the same
+  shape (contact area within 0.1 %). 0.5 pN costs ~0.8 ms per step more at 2562 vertices.
+  Rate (measured at 642 vertices, Table S2, 0.5 pN): the ramp F_s exceeds the quasi-static one
+  by a viscous lag of the cortex — it depends on rate·η_c (κ = 0.73 at 5 pN: η_c doubled at
+  half the rate gives the same F_s to 0.1 %, 9.39 against 9.40 nN; F_s does not change when
+  the contact friction λ_n, λ_t is divided by 4). Thick cortex (κ = 9.8): F̄_s = 1.389, 1.346, 1.324 at 1, 0.5,
+  0.25 nN/s (halving at the paper's rate: 1.6 %). Thin cortex (κ = 0.73): F̄_s = 2.37, 2.22,
+  2.11 at 1, 0.5, 0.25 nN/s; held forces bracket its quasi-static value between F̄ = 1.78
+  (holds 60 s) and 2.04 (separates). So in the shell regime the paper's 0.25 nN/s is not yet
+  "much slower than the relaxation dynamics of the cell"; ``dpa.slow_factor`` < 1 slows the
+  last part of the ramp.
   If F reaches ``dpa.F_max`` first the status is ``not_reached``.
 * ``dpa.mode = contact-radius`` (configuration B, Fig. 6): for each F in ``dpa.forces`` an
   independent run pulls with a constant F on the top ``dpa.top_fraction`` of nodes at either
@@ -24,6 +38,7 @@ over the nodes (Supporting Material):
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -66,6 +81,14 @@ class PullForce:
                 F[idx] += sign * f / n * self.axis
 
 
+def _pull_simulation(terms, cfg, wall_so_far: float) -> Simulation:
+    """The pulling phase's Simulation: CG tolerance ``dpa.F_res`` (see the module docstring),
+    and the wall-clock budget ``solver.wall_timeout`` shared with the phases before it."""
+    sim = Simulation.from_config(terms, cfg.solver, wall_start=time.perf_counter() - wall_so_far)
+    sim.F_res = cfg.dpa.F_res
+    return sim
+
+
 def _axis(a, b, x):
     d = b.centroid(x) - a.centroid(x)
     return d / np.linalg.norm(d)
@@ -87,7 +110,7 @@ def pulloff(cfg, out: Path | None = None, vtk: bool = False) -> ExperimentResult
     axis = _axis(a, b, st0.x)
     free = lambda x: (contact.node_area[a.nodes] == 0.0, contact.node_area[b.nodes] == 0.0)
     pull = PullForce(a, b, axis, free)
-    sim = Simulation.from_config([a, b, contact, pull], cfg.solver)
+    sim = _pull_simulation([a, b, contact, pull], cfg, end.wall_s)
     c0 = (a.centroid(st0.x), b.centroid(st0.x))
     rows = []
     event = {}
@@ -148,7 +171,7 @@ def contact_radius(cfg, out: Path | None = None, vtk: bool = False) -> Experimen
         mA = measure.top_nodes(st0.x[a.nodes], -axis, cfg.dpa.top_fraction)
         mB = measure.top_nodes(st0.x[b.nodes], axis, cfg.dpa.top_fraction)
         pull = PullForce(a, b, axis, lambda x, mA=mA, mB=mB: (mA, mB), F=float(F))
-        sim = Simulation.from_config([a, b, contact, pull], cfg.solver)
+        sim = _pull_simulation([a, b, contact, pull], cfg, wall)
         A_start = 0.5 * (contact.contact_area(a) + contact.contact_area(b)) or 1.0
 
         def lost(st: State, A_start=A_start):

@@ -49,7 +49,9 @@ class State:
 
 @dataclass
 class Simulation:
-    """Force terms + solver settings. dt s, F_res nN, v_max µm/s, wall_timeout s (or None)."""
+    """Force terms + solver settings. dt s, F_res nN, v_max µm/s, wall_timeout s (or None),
+    counted from ``wall_start`` (a ``time.perf_counter()`` value; default: construction), so
+    that the phases of one run can share one budget."""
 
     terms: list
     dt: float
@@ -57,7 +59,7 @@ class Simulation:
     max_cg_iter: int = 2000
     v_max: float = 1e3
     wall_timeout: float | None = None
-    _t0: float = field(default_factory=time.perf_counter, repr=False)
+    wall_start: float = field(default_factory=time.perf_counter, repr=False)
     timings: dict = field(default_factory=lambda: {"forces": 0.0, "pcg": 0.0}, repr=False)
 
     def forces_and_friction(self, x: np.ndarray, t: float) -> tuple[np.ndarray, FrictionMatrix]:
@@ -82,7 +84,7 @@ class Simulation:
 
     def step(self, state: State) -> State:
         """One forward-Euler step x(t + Δt) = x(t) + Δt·v(t) (S29)."""
-        if self.wall_timeout is not None and time.perf_counter() - self._t0 > self.wall_timeout:
+        if self.wall_timeout is not None and time.perf_counter() - self.wall_start > self.wall_timeout:
             raise WallTimeout(f"wall-clock limit of {self.wall_timeout:g} s reached at t = {state.t:.4g} s")
         v, it, res = self.velocities(state)
         vmax = float(np.sqrt((v**2).sum(axis=1)).max())
