@@ -27,7 +27,13 @@ trapped: h0 = 50 nm is ~1/10 of an edge, the triangles next to a flattened conta
 at a kink (25° at 642 vertices, first free ring 185 nm = 3.7 h0 away), and only the sliver of
 those triangles within h0 feels the Dugdale traction, so a ring joins only when slow viscous
 shape change has brought it close. R_c therefore depends on h0 and on the mesh, and a
-"steady" contact at 2562 vertices is the plateau the window happens to see.
+"steady" contact at 2562 vertices is the plateau the window happens to see. The sphere pairs
+make it worse at the front: at 642 vertices the front pairs (1.5–1.7 µm off the axis, nodes
+in contact) come out as deep overlaps of their curvature spheres (δ = 0.13–0.19 µm, a ≈ 0.6–0.7
+µm, c ≈ 0.7–0.86 µm) whose MD disc about x_C covers ≤ 0.003 µm² of the pair's polygon, so
+those pairs neither repel nor adhere. Capping the sphere
+radius is not the cause (R_max = 1000 µm gives the same R_c at 642 vertices, with 0.29 µm of
+interpenetration instead of 0.04 µm).
 """
 
 from __future__ import annotations

@@ -19,7 +19,8 @@ over the nodes (Supporting Material):
   node, F/N_free, is ~10 pN at 642 vertices and ~2.5 pN at 2562 just before rupture, i.e. of
   the order of 5 pN; at 5 pN a κ = 0.73 doublet (Table S2, 642 vertices) held at 6 nN crept
   apart and ruptured after 57 s, while at 0.5 pN and at 0.05 pN it held for 80 s with the same
-  shape (contact area within 0.1 %). 0.5 pN costs ~0.8 ms per step more at 2562 vertices.
+  shape (contact area within 0.1 %). 0.5 pN doubles the PCG time of an adhering 2×2562
+  doublet, 0.2 → 0.4 ms of a 3.8 ms step (benchmarks/bench_doublet.py --F-res 0.0005).
   Rate (measured at 642 vertices, Table S2, 0.5 pN): the ramp F_s exceeds the quasi-static one
   by a viscous lag of the cortex — it depends on rate·η_c (κ = 0.73 at 5 pN: η_c doubled at
   half the rate gives the same F_s to 0.1 %, 9.39 against 9.40 nN; F_s does not change when
