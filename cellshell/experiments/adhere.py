@@ -28,12 +28,16 @@ at a kink (25° at 642 vertices, first free ring 185 nm = 3.7 h0 away), and only
 those triangles within h0 feels the Dugdale traction, so a ring joins only when slow viscous
 shape change has brought it close. R_c therefore depends on h0 and on the mesh, and a
 "steady" contact at 2562 vertices is the plateau the window happens to see. The sphere pairs
-make it worse at the front: at 642 vertices the front pairs (1.5–1.7 µm off the axis, nodes
-in contact) come out as deep overlaps of their curvature spheres (δ = 0.13–0.19 µm, a ≈ 0.6–0.7
-µm, c ≈ 0.7–0.86 µm) whose MD disc about x_C covers ≤ 0.003 µm² of the pair's polygon, so
-those pairs neither repel nor adhere. Capping the sphere
-radius is not the cause (R_max = 1000 µm gives the same R_c at 642 vertices, with 0.29 µm of
-interpenetration instead of 0.04 µm).
+make it worse at the front. At 642 vertices a front pair (a triangle with nodes in and out of
+contact, 1.7–2.1 µm off the axis) has curvature spheres that overlap by δ = 0.17–0.41 µm at
+their closest point x_C; its polygon Q lies 0.8–1.3 µm from x_C, where both the true gap of
+the two triangles and the spheres' rigid gap are −20 to −40 nm (overlapping), but the MD
+disc about x_C (a = √(R̂δ) ≈ 0.7 µm, c slightly larger) ends before Q: such pairs carry no
+force at all. The global asperity about x_C is what makes smooth spheres tile exactly
+(the Hertz tests); an asperity centred on Q with the local gap would not do that (for two
+smooth spheres it integrates to (8/3)Ê√R̂δ^{3/2}, twice Hertz), so this is left as found.
+Capping the sphere radius is not the cause (R_max = 1000 µm gives the same R_c at 642
+vertices, with 0.29 µm of interpenetration instead of 0.04 µm).
 """
 
 from __future__ import annotations
