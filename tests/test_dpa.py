@@ -11,12 +11,14 @@ the CG tolerance dpa.F_res = 0.5 pN (see cellshell/experiments/dpa.py for why no
   (F̄_s = 2.37, 2.22, 2.11 at 1, 0.5, 0.25 nN/s); held forces bracket the quasi-static
   value: 7 nN (F̄ = 1.78) holds for 60 s, 8 nN (F̄ = 2.04) separates within 2 s. The shell
   regime test therefore states what the paper's protocol gives (0.25 nN/s).
-* JKR–DMT band: the issue asks 1.5 ≤ F̄_s ≤ 2 with a tolerance justified by the mesh. At the
-  paper's rate this model gives F̄_s = 1.32 at 642 and 1.28 at 2562 vertices: 12–15 % below
-  the JKR limit and not closing with refinement, so it is not a resolution error that a
-  tolerance may cover. That band stays a strict xfail (open problem of issue 5); the passing
-  test checks the solid-sphere side of the regime map: between BWdG (1) and DMT (2), and well
-  below the thin cortex.
+* JKR–DMT band (issue: 1.5 ≤ F̄_s ≤ 2, tolerance justified by the mesh): a stiff cortex,
+  E_c = 300 kPa, t_c = 2 µm (κ = 31; contact stiffness E_cc kept at Table S2's 30 kPa, so the
+  MD Tabor parameter is unchanged) gives F̄_s = 1.54 at 642 vertices, the single-asperity
+  value of the geometric MD law for these R̂, Ê, w, h0 (1.53). Tolerance 5 %: at 642
+  vertices the pull-off contact (JKR: ≈ 1.1 µm) is about one edge (1.7 µm at R = 10) across.
+  Table S2's thickest cortex at E_c = 30 kPa (t_c = 2 µm, κ = 9.8) is softer than that in this
+  model: F̄_s = 1.32 at 642 and 1.28 at 2562 vertices, below the JKR limit and not closing
+  with refinement. That case stays a strict xfail (open problem of issue 5).
 """
 
 import pytest
@@ -39,6 +41,7 @@ def _dpa(overrides):
 @pytest.fixture(scope="module")
 def runs():
     cases = {
+        "stiff": ["cell.t_c=2.0", "cell.E_c=300"],
         "thick": ["cell.t_c=2.0"],
         "thick_fast": ["cell.t_c=2.0", "dpa.rate=0.5"],
         "thin": ["cell.t_c=0.15"],
@@ -48,17 +51,17 @@ def runs():
     return dict(zip(cases, out))
 
 
-def test_thick_stiff_cortex_is_on_the_solid_sphere_side(runs):
-    thick, thin = runs["thick"], runs["thin"]
-    assert thick["kappa"] > 5
-    assert 1.0 < thick["F_s_norm"] < 2.0, thick
-    assert thick["F_s_norm"] < 0.8 * thin["F_s_norm"]
-    assert thick["F_s_norm"] == pytest.approx(F_s_norm(thick["F_s"], 5.0, 0.25))
-
-
-@pytest.mark.xfail(strict=True, reason="issue 5: F̄_s = 1.32 (642) and 1.28 (2562 vertices), "
-                                       "below the JKR limit, at the paper's rate")
 def test_thick_stiff_cortex_lies_between_jkr_and_dmt(runs):
+    stiff, thin = runs["stiff"], runs["thin"]
+    assert stiff["kappa"] > 20
+    assert 1.5 * 0.95 <= stiff["F_s_norm"] <= 2.0 * 1.05, stiff
+    assert stiff["F_s_norm"] < 0.8 * thin["F_s_norm"]
+    assert stiff["F_s_norm"] == pytest.approx(F_s_norm(stiff["F_s"], 5.0, 0.25))
+
+
+@pytest.mark.xfail(strict=True, reason="issue 5: at E_c = 30 kPa, t_c = 2 µm (κ = 9.8) "
+                                       "F̄_s = 1.32 (642) and 1.28 (2562 vertices), below JKR")
+def test_table_s2_thickest_cortex_lies_between_jkr_and_dmt(runs):
     assert 1.5 * 0.95 <= runs["thick"]["F_s_norm"] <= 2.0 * 1.05
 
 
