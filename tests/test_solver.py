@@ -54,3 +54,24 @@ def test_pcg_warm_start_returns_immediately_when_converged():
     v2, it, res = pcg(L, F, v, F_res=1e-8)
     assert it == 0 and res < 1e-8
     np.testing.assert_array_equal(v, v2)
+
+
+def test_wall_clock_budget_counts_from_wall_start():
+    """A phase built with wall_start in the past inherits the budget spent before it (the DPA
+    pull phase after the adhesion phase); a fresh Simulation starts its own."""
+    import time
+
+    import pytest
+
+    from cellshell.solver.integrate import Simulation, State, WallTimeout
+
+    class Drag:
+        def add(self, x, F, fb, t):
+            fb.diag[:] = np.eye(3)
+
+    st = State(np.zeros((4, 3)), np.zeros((4, 3)))
+    fresh = Simulation([Drag()], dt=1e-3, wall_timeout=5.0)
+    assert fresh.step(st).step == 1
+    late = Simulation([Drag()], dt=1e-3, wall_timeout=5.0, wall_start=time.perf_counter() - 6.0)
+    with pytest.raises(WallTimeout):
+        late.step(st)

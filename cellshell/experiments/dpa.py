@@ -24,12 +24,16 @@ over the nodes (Supporting Material):
   Rate (measured at 642 vertices, Table S2, 0.5 pN): the ramp F_s exceeds the quasi-static one
   by a viscous lag of the cortex — it depends on rate·η_c (κ = 0.73 at 5 pN: η_c doubled at
   half the rate gives the same F_s to 0.1 %, 9.39 against 9.40 nN; F_s does not change when
-  the contact friction λ_n, λ_t is divided by 4). Thick cortex (κ = 9.8): F̄_s = 1.389, 1.346, 1.324 at 1, 0.5,
-  0.25 nN/s (halving at the paper's rate: 1.6 %). Thin cortex (κ = 0.73): F̄_s = 2.37, 2.22,
+  the contact friction λ_n, λ_t is divided by 4). Thick cortex (κ = 9.8): F̄_s = 1.389, 1.346,
+  1.324 at 1, 0.5, 0.25 nN/s (halving at the paper's rate: 1.6 %); a stiff one (E_c = 300 kPa,
+  κ = 31): 1.54 at 642 and 1.58 at 2562 vertices (0.5 nN/s), the single-asperity value of the
+  geometric MD law (1.53). Thin cortex (κ = 0.73): F̄_s = 2.37, 2.22,
   2.11 at 1, 0.5, 0.25 nN/s; held forces bracket its quasi-static value between F̄ = 1.78
   (holds 60 s) and 2.04 (separates). So in the shell regime the paper's 0.25 nN/s is not yet
   "much slower than the relaxation dynamics of the cell"; ``dpa.slow_factor`` < 1 slows the
-  last part of the ramp.
+  last part of the ramp. A thinner cortex, κ = 0.49, gives a lower F̄_s than κ = 0.73 (1.99
+  against 2.11 at 642 vertices, 1.92 against 2.05 at 2562, 0.25 nN/s): the sharp rise of
+  Fig. 3 below κ ≈ 1 (shell theory) is not reproduced (issue 5).
   If F reaches ``dpa.F_max`` first the status is ``not_reached``.
 * ``dpa.mode = contact-radius`` (configuration B, Fig. 6): for each F in ``dpa.forces`` an
   independent run pulls with a constant F on the top ``dpa.top_fraction`` of nodes at either
