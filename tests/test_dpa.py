@@ -92,3 +92,14 @@ def test_contact_radius_mode_table():
     assert list(t["F"]) == [0.0, 2.0]
     assert (t["R_c"] > 0).all() and (t["R_a"] > 0.9 * cfg.cell.R).all() and (t["R_a"] < 1.1 * cfg.cell.R).all()
     assert t["R_c"].iloc[1] <= t["R_c"].iloc[0] * 1.02
+
+
+def test_pull_phase_uses_dpa_F_res_and_the_shared_wall_budget():
+    import time
+
+    from cellshell.experiments.dpa import _pull_simulation
+
+    cfg = load_config(FIG3, ["solver.wall_timeout=100", "dpa.F_res=0.7 pN"])
+    sim = _pull_simulation([], cfg, wall_so_far=40.0)
+    assert sim.F_res == pytest.approx(7e-4) and cfg.solver.F_res == pytest.approx(5e-3)
+    assert time.perf_counter() - sim.wall_start == pytest.approx(40.0, abs=1.0)
