@@ -33,7 +33,11 @@ over the nodes (Supporting Material):
   "much slower than the relaxation dynamics of the cell"; ``dpa.slow_factor`` < 1 slows the
   last part of the ramp. A thinner cortex, κ = 0.49, gives a lower F̄_s than κ = 0.73 (1.99
   against 2.11 at 642 vertices, 1.92 against 2.05 at 2562, 0.25 nN/s): the sharp rise of
-  Fig. 3 below κ ≈ 1 (shell theory) is not reproduced (issue 5).
+  Fig. 3 below κ ≈ 1 (shell theory) is not reproduced (issue 5). Both doublets adhere to the
+  same lattice-trapped R_c0 (2.74 µm at 642 vertices, see :mod:`.adhere`); with a 4× longer
+  adhesive range (h0 = 0.2 µm, same w) they spread to 4.12 and 5.48 µm and F̄_s rises as κ
+  falls, 2.37 (κ = 0.73) to 2.71 (κ = 0.49): the trapped spreading front is what holds the
+  shell regime down (shell theory, Eq. 1: 4.96 and 6.50).
   If F reaches ``dpa.F_max`` first the status is ``not_reached``.
 * ``dpa.mode = contact-radius`` (configuration B, Fig. 6): for each F in ``dpa.forces`` an
   independent run pulls with a constant F on the top ``dpa.top_fraction`` of nodes at either
