@@ -6,7 +6,7 @@ Two Table 1 cells (``configs/adhere.yaml``, 2×2562 vertices by default) adhere 
 the same calls :class:`cellshell.contact.term.CellCellContact` and
 :class:`cellshell.solver.integrate.Simulation` make, so the parts add up to the step.
 
-Run:  python benchmarks/bench_doublet.py [--vertices 2562] [--settle 1.0] [--steps 300]
+Run:  python benchmarks/bench_doublet.py [--vertices 2562] [--settle 1.0] [--steps 300] [--model local]
 (prints ms per step; numba compiles on the first call and is cached afterwards)
 """
 
@@ -32,8 +32,9 @@ def main() -> None:
     ap.add_argument("--steps", type=int, default=300)
     ap.add_argument("--F-res", type=float, default=None, help="CG tolerance, nN (default: config)")
     ap.add_argument("--cold", action="store_true", help="start CG from v = 0, not the last v")
+    ap.add_argument("--model", default="local", help="contact.model: local | sphere")
     args = ap.parse_args()
-    over = [f"mesh.vertices={args.vertices}"]
+    over = [f"mesh.vertices={args.vertices}", f"contact.model={args.model}"]
     if args.F_res is not None:
         over.append(f"solver.F_res={args.F_res}")
     cfg = load_config("configs/adhere.yaml", over)
@@ -62,9 +63,11 @@ def main() -> None:
         contact.node_area = np.zeros(len(x))
         contact.node_normal = np.zeros((len(x), 3))
         s = cell_contact(x, contact.faces, contact.face_body, kappa, pairs, contact.E_body,
-                         contact.nu_body, contact.w, contact.h0, contact.lambda_n, contact.lambda_t,
+                         contact.nu_body, contact.w, contact.h, contact.lambda_n, contact.lambda_t,
                          F=F, fric=fb, node_area=contact.node_area, node_normal=contact.node_normal,
-                         md_mode=contact.md_mode, kappa_min=contact.kappa_min)
+                         md_mode=contact.md_mode, kappa_min=contact.kappa_min,
+                         quadrature=contact.quadrature, dt_stiff=contact.dt_stiff,
+                         kappa_rep=contact.kappa_rep)
         t4 = clk()
         L = fb.build()
         t5 = clk()
@@ -80,7 +83,8 @@ def main() -> None:
     total = clk() - t_all
     n = args.steps
     A = 0.5 * (contact.contact_area(a) + contact.contact_area(b))
-    print(f"F_res {1e3 * sim.F_res:g} pN, {'cold' if args.cold else 'warm'} start")
+    print(f"contact.model {args.model} (range h = {contact.h:.3f} µm), F_res {1e3 * sim.F_res:g} pN, "
+          f"{'cold' if args.cold else 'warm'} start")
     print(f"doublet 2×{args.vertices} vertices after {args.settle:g} s: R_c = {np.sqrt(A / np.pi):.2f} µm, "
           f"{n_pairs / n:.0f} candidate / {n_active / n:.0f} active pairs, {cg / n:.1f} CG iterations")
     for k, v in T.items():

@@ -115,7 +115,14 @@ class ContactParams(_Section):
     R_max: Quantity("um", gt=0) | None = _f(
         None, "largest curvature-sphere radius of a cortex triangle (null = the cell radius R)")
     quadrature: Literal["exact", "gauss7"] = _f(
-        "exact", "pair integration: exact edge integrals, or gauss7 (the paper's 7-point rule)")
+        "exact", "sphere model's pair integration: exact edge integrals, or gauss7 (the paper's 7-point rule)")
+    model: Literal["local", "sphere"] = _f(
+        "local", "contact law: local (traction of the local gap, cellshell/contact/local_law.py) "
+                 "or sphere (the paper's MD discs about the sphere contact point, S1-S6)")
+    h0_edge: Quantity("", ge=0) = _f(
+        1.0, "local model: smallest adhesive range in mean rest edge lengths l, h = max(h0, h0_edge*l)")
+    implicit: bool = Field(
+        True, description="local model: contact stiffness in the friction matrix (linearly implicit, S27)")
 
 
 class MeshParams(_Section):
@@ -226,6 +233,9 @@ class Config(_Section):
         if not self.adhere.gap < self.contact.h0:
             raise ValueError(f"adhere.gap = {self.adhere.gap:g} µm must be smaller than contact.h0 = "
                              f"{self.contact.h0:g} µm (cells must start within the adhesive range)")
+        if not self.contact.h0 < self.cell.R:
+            raise ValueError(f"contact.h0 = {self.contact.h0:g} µm must be smaller than cell.R = "
+                             f"{self.cell.R:g} µm (the adhesive range is a surface property)")
         if self.dpa.mode == "contact-radius" and not self.dpa.forces:
             raise ValueError("dpa.forces is empty; contact-radius mode needs at least one pulling force "
                              "in nN (e.g. dpa.forces=[0, 1, 2] or --forces 0,1,2)")

@@ -27,7 +27,7 @@ __all__ = [
     "F_s_bwdg", "F_s_jkr", "F_s_dmt", "F_s_shell", "F_s_norm", "kappa",
     "R_c_dmt", "R_c_jkr", "F_bwdg", "psi_prime_bwdg", "psi_prime_bwdg_rest",
     "psi_prime_bwdg_pulloff", "F_s_bwdg_apex",
-    "P_c_laplace", "R_c_liquid_drop", "P_c_liquid_drop",
+    "P_c_laplace", "R_c_liquid_drop", "P_c_liquid_drop", "R_c_truncated_spheres",
     "tabor_mu", "z0_from_h0", "maugis_lambda", "md_scales",
     "md_curve", "md_pulloff", "md_contact", "md_force", "md_pulloff_force",
     "hertz_force", "hertz_integral", "dugdale_integral",
@@ -311,6 +311,35 @@ def P_c_liquid_drop(gamma, R, R_p):
     conserved volume 4/3πR³ (:func:`R_c_liquid_drop`). ``gamma`` [nN/µm], ``R``, ``R_p`` [µm].
     """
     return P_c_laplace(gamma, R_p, R_c_liquid_drop(R, R_p))
+
+
+def _R_c_truncated_scalar(R, w, gamma):
+    if not (R > 0.0 and gamma > 0.0) or not 0.0 <= w <= 4.0 * gamma:
+        return np.nan
+    ct = 1.0 - w / (2.0 * gamma)
+    if ct >= 1.0:
+        return 0.0
+    V = 4.0 / 3.0 * math.pi * R**3
+
+    def vol(rho):
+        h = rho * (1.0 - ct)                                  # height of the cap cut off
+        return 4.0 / 3.0 * math.pi * rho**3 - math.pi * h * h * (3.0 * rho - h) / 3.0 - V
+
+    rho = brentq(vol, R, 4.0 * R, xtol=1e-13)
+    return rho * math.sqrt(1.0 - ct * ct)
+
+
+def R_c_truncated_spheres(R, w, gamma):
+    """Contact radius [µm] of an adhered doublet of two liquid cells (the liquid / BWdG limit).
+
+    Each cell of rest radius R (volume 4/3πR³, conserved) with surface tension γ [nN/µm]
+    becomes a sphere of radius ρ truncated by the contact plane; the Young–Dupré balance at the
+    contact line, 2γ·cos θ = 2γ − w (two tensed cortices in the contact, adhesion energy w
+    [nN/µm]), fixes the angle θ between free surface and contact plane, cos θ = 1 − w/(2γ).
+    Then R_c = ρ·sin θ with ρ from the volume of the truncated sphere. NaN outside
+    0 ≤ w ≤ 4γ. Broadcasts.
+    """
+    return np.vectorize(_R_c_truncated_scalar, otypes=[float])(R, w, gamma)
 
 
 # --------------------------------------------------------------------------------------------

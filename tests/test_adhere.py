@@ -1,10 +1,13 @@
 """A free doublet adheres through the Maugis–Dugdale triangle contact (issue 3)."""
 
 import numpy as np
+import pytest
 from joblib import Parallel, delayed
 
 from cellshell.config import load_config
 from cellshell.experiments import run_experiment
+
+TOL_642 = 0.06   # liquid-limit contact radius at 642 vertices (docs/validation.md, Contact)
 
 
 def _adhere(w):
@@ -56,3 +59,21 @@ def test_default_window_does_not_take_a_plateau_of_the_front_for_a_steady_contac
     assert AdhereConfig().window == 20.0
     assert 2.0 < first_steady(2.0) < 13.0               # ends on the plateau
     assert first_steady(AdhereConfig().window) > 13.0   # waits for the next ring to settle
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("ratio", [0.25, 1.0, 1.5])
+def test_liquid_doublet_reaches_truncated_spheres(ratio):
+    """Two tension-only cells (E_c·t_c = 0.75 % of γ, bending negligible) adhere to the
+    contact radius of two truncated spheres with the Young–Dupré angle and conserved volume
+    (:func:`cellshell.theory.R_c_truncated_spheres`). 642 vertices, the local contact law with
+    its default range (one edge); tolerance TOL_642 (docs/validation.md: 2562 vertices, 3 %)."""
+    from cellshell.theory import R_c_truncated_spheres
+
+    g = 0.4
+    cfg = load_config("configs/adhere_quick.yaml", [
+        "cell.E_c=0.01", "cell.K=100", f"cell.gamma={g}", f"contact.w={ratio * g}", "solver.dt=0.5 ms",
+        "adhere.max_time=40", "adhere.window=4", "adhere.steady_rate=2e-3"])
+    res = run_experiment("adhere", cfg)
+    ref = float(R_c_truncated_spheres(cfg.cell.R, cfg.contact.w, g))
+    assert res.values["R_c"] == pytest.approx(ref, rel=TOL_642), (res.values, ref)

@@ -141,6 +141,9 @@ def test_unit_strings_give_the_same_canonical_dict():
     ({"cell": 5}, ["cell: got 5; expected a mapping"]),
     ({"ma": {"R_p": 7}}, ["ma.R_p = 7 µm must be smaller than cell.R = 6 µm"]),
     ({"adhere": {"gap": "60 nm"}}, ["adhere.gap = 0.06 µm must be smaller than contact.h0 = 0.05 µm"]),
+    ({"contact": {"model": "spheres"}}, ["contact.model: got 'spheres'; expected 'local' or 'sphere'"]),
+    ({"contact": {"h0": "7 um"}}, ["contact.h0 = 7 µm must be smaller than cell.R = 6 µm"]),
+    ({"contact": {"h0_edge": -1}}, ["contact.h0_edge: got -1; expected a dimensionless number >= 0"]),
 ])
 def test_config_errors_are_one_clear_line(data, words):
     with pytest.raises(ConfigError) as err:

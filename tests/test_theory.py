@@ -334,3 +334,21 @@ def test_inflation_strain_hand():
     assert th.inflation_strain(0.3, 6.0, 15.0, 0.2) == pytest.approx(0.2)
     assert th.inflation_strain(0.3, 6.0, 15.0, 0.2, nu=0.5) == pytest.approx(0.3 * 6 * 0.5 / 6)
     assert th.inflation_strain(300.0, 6e-6, 15e3, 0.2e-6) == pytest.approx(0.2)   # dimensionless
+
+
+def test_truncated_sphere_doublet_limits():
+    """R_c of two liquid cells: 0 without adhesion, the hemisphere 2^{1/3}R at w = 2γ, the
+    volume conserved and the Young–Dupré angle at the contact line in between."""
+    from cellshell.theory import R_c_truncated_spheres
+
+    R, g = 6.0, 0.4
+    assert R_c_truncated_spheres(R, 0.0, g) == 0.0
+    assert R_c_truncated_spheres(R, 2 * g, g) == pytest.approx(2 ** (1 / 3) * R, rel=1e-12)
+    for w in (0.1, 0.4, 0.6):
+        Rc = float(R_c_truncated_spheres(R, w, g))
+        ct = 1 - w / (2 * g)
+        rho = Rc / np.sqrt(1 - ct * ct)
+        hcap = rho * (1 - ct)
+        V = 4 / 3 * np.pi * rho ** 3 - np.pi * hcap ** 2 * (3 * rho - hcap) / 3
+        assert V == pytest.approx(4 / 3 * np.pi * R ** 3, rel=1e-10)
+    assert np.isnan(R_c_truncated_spheres(R, 5 * g, g))

@@ -14,11 +14,20 @@ import numpy as np
 from cellshell.contact import ContactDetector, cell_contact, triangle_curvature
 
 
+def mean_edge_length(mesh) -> float:
+    """Mean edge length ℓ (µm) of a mesh's vertices."""
+    e = mesh.edges
+    return float(np.linalg.norm(mesh.vertices[e[:, 1]] - mesh.vertices[e[:, 0]], axis=1).mean())
+
+
 class CellCellContact:
     """MD contact among ``cells`` (a list of :class:`cellshell.model.Cell` in one node array).
 
     E_cc kPa and nu_cc: contact stiffness of each cell (Ê from S2); w nN/µm; h0 µm; lambda_n,
-    lambda_t kPa·s/µm (S25); skin µm; quadrature "exact" | "gauss7" (:mod:`.pairs`). Candidate
+    lambda_t kPa·s/µm (S25); skin µm; quadrature "exact" | "gauss7" (:mod:`.pairs`); md_mode
+    "local" (:mod:`.local_law`, range h = max(h0, h0_edge·ℓ), ℓ the mean edge length, and the
+    contact stiffness implicit with step dt_stiff s) or "geometric" | "full" (sphere model,
+    range h0). Candidate
     pairs are searched within h0 + ``overlap`` (µm):
     two overlapping surfaces have interacting triangles up to δ apart.
 
@@ -33,7 +42,8 @@ class CellCellContact:
 
     def __init__(self, cells, E_cc: float, nu_cc: float, w: float, h0: float, lambda_n: float,
                  lambda_t: float, skin: float = 0.1, md_mode: str = "geometric", overlap: float = 0.5,
-                 R_max: float = 1e3, quadrature: str = "exact"):
+                 R_max: float = 1e3, quadrature: str = "exact", h0_edge: float = 0.0,
+                 dt_stiff: float = 0.0):
         self.cells = cells
         self.faces = np.ascontiguousarray(np.concatenate([c.faces for c in cells]))
         self.face_body = np.concatenate([np.full(len(c.faces), b, np.int64) for b, c in enumerate(cells)])
@@ -42,18 +52,32 @@ class CellCellContact:
         self.w, self.h0 = float(w), float(h0)
         self.lambda_n, self.lambda_t = float(lambda_n), float(lambda_t)
         self.md_mode, self.quadrature = md_mode, quadrature
-        self.kappa_min = 1.0 / float(R_max)
-        self.detector = ContactDetector(margin=self.h0 + overlap, skin=skin)
+        # local law: flat triangles keep their gap (κ floor 1e-3/µm) and get the repulsion of
+        # R_max; the sphere model floors the sphere itself at 1/R_max
+        self.kappa_min = 1e-3 if md_mode == "local" else 1.0 / float(R_max)
+        self.kappa_rep = 1.0 / float(R_max)
+        self.edge = max(mean_edge_length(c.ref) for c in cells)
+        # the range of the law: h0, or for the local law at least h0_edge mean edge lengths
+        self.h = max(self.h0, float(h0_edge) * self.edge) if md_mode == "local" else self.h0
+        self.dt_stiff = float(dt_stiff) if md_mode == "local" else 0.0
+        # the local law acts only where the two rounded triangles are within h (their caps
+        # bulge at most ~ρ²/2R ≪ 0.05 µm past the flat triangles); the sphere model's discs
+        # reach triangles up to its spheres' overlap apart
+        self.detector = ContactDetector(margin=self.h + (0.05 if md_mode == "local" else overlap), skin=skin)
         n = sum(c.n for c in cells)
         self.node_area = np.zeros(n)
         self.node_normal = np.zeros((n, 3))
         self.stats = None
 
     @classmethod
-    def from_config(cls, cells, contact) -> "CellCellContact":
+    def from_config(cls, cells, contact, dt: float = 0.0) -> "CellCellContact":
+        """From the ``contact`` section; dt (s) is the solver step of the implicit stiffness."""
         R_max = contact.R_max if contact.R_max is not None else cells[0].material.R
+        local = contact.model == "local"
         return cls(cells, contact.E_cc, contact.nu_cc, contact.w, contact.h0, contact.lambda_n,
-                   contact.lambda_t, contact.skin, R_max=R_max, quadrature=contact.quadrature)
+                   contact.lambda_t, contact.skin, md_mode="local" if local else "geometric",
+                   R_max=R_max, quadrature=contact.quadrature, h0_edge=contact.h0_edge,
+                   dt_stiff=dt if contact.implicit else 0.0)
 
     def add(self, x, F, fb, t) -> None:
         pairs = self.detector.pairs(x, self.faces, self.face_body)
@@ -61,10 +85,11 @@ class CellCellContact:
         self.node_area = np.zeros(len(x))
         self.node_normal = np.zeros((len(x), 3))
         self.stats = cell_contact(x, self.faces, self.face_body, kappa, pairs, self.E_body, self.nu_body,
-                                  self.w, self.h0, self.lambda_n, self.lambda_t, F=F, fric=fb,
+                                  self.w, self.h, self.lambda_n, self.lambda_t, F=F, fric=fb,
                                   node_area=self.node_area, node_normal=self.node_normal,
                                   md_mode=self.md_mode, kappa_min=self.kappa_min,
-                                  quadrature=self.quadrature)
+                                  quadrature=self.quadrature, dt_stiff=self.dt_stiff,
+                                  kappa_rep=self.kappa_rep)
 
     def contact_area(self, cell) -> float:
         """A_c of one cell: the sum of its nodes' contact areas (µm²)."""

@@ -30,21 +30,22 @@ import numpy as np
 
 from cellshell._numba import njit
 from cellshell.contact.geometry import MAXV, NGON, clip_convex, ngon
-from cellshell.contact.maugis_dugdale import STATE_NONE, md_state
-from cellshell.contact.pairs import (
-    N_RES, N_SPHERE, _ccw_copy, _face_sphere_into, _frame, _friction_blocks, integrate_pair,
-    _project, md_mode_code, quadrature_code,
-)
+from cellshell.contact.law import integrate_law, law_range
+from cellshell.contact.maugis_dugdale import STATE_NONE
+from cellshell.contact.pairs import N_SPHERE, face_sphere_into, friction_blocks, md_mode_code
+from cellshell.contact.polygon import ccw_copy, frame, project
+from cellshell.contact.region import quadrature_code
+from cellshell.contact.slots import ABS1, AREA, AREA1, LOAD, N_RES, P1, STIFF
 
 
 @njit
 def _mu_from_res(res, mu):
     for s in range(3):
-        mu[s] = res[6 + s] if res[6 + s] > 0.0 else 0.0
+        mu[s] = res[ABS1 + s] if res[ABS1 + s] > 0.0 else 0.0
     t = mu[0] + mu[1] + mu[2]
     if t <= 0.0:
         for s in range(3):
-            mu[s] = res[12 + s] if res[12 + s] > 0.0 else 0.0
+            mu[s] = res[AREA1 + s] if res[AREA1 + s] > 0.0 else 0.0
         t = mu[0] + mu[1] + mu[2]
     if t > 0.0:
         for s in range(3):
@@ -56,18 +57,17 @@ def _apply_face(tri, res, n, sgn_normal, F, node_area, node_normal):
     for s in range(3):
         i = tri[s]
         for d in range(3):
-            F[i, d] -= res[s] * n[d]
-            node_normal[i, d] += sgn_normal * res[12 + s] * n[d]
-        node_area[i] += res[12 + s]
+            F[i, d] -= res[P1 + s] * n[d]
+            node_normal[i, d] += sgn_normal * res[AREA1 + s] * n[d]
+        node_area[i] += res[AREA1 + s]
 
 
 @njit
 def _plane_kernel(x, faces, cand, kappa, face_E, face_nu, p0, nw, t1, t2, w_bg,
-                  ptype, pgeom, pw, h0, lam_n, lam_t, kappa_min, mode, quad, F, node_area, node_normal,
-                  d_nodes, d_blocks, out):
+                  ptype, pgeom, pw, h0, lam_n, lam_t, kappa_min, kappa_rep, mode, quad, dt_stiff, F, node_area,
+                  node_normal, d_nodes, d_blocks, out):
     T1 = np.empty((3, 2))
     C1 = np.empty((3, 2))
-    Q = np.empty((MAXV, 2))
     Pp = np.empty((NGON, 2))
     Qp = np.empty((MAXV, 2))
     res = np.empty(N_RES)
@@ -75,6 +75,7 @@ def _plane_kernel(x, faces, cand, kappa, face_E, face_nu, p0, nw, t1, t2, w_bg,
     mu = np.empty(3)
     S = np.empty((faces.shape[0], N_SPHERE))
     n = -nw
+    rng = law_range(mode, h0)
     for p in range(cand.shape[0]):
         f = cand[p]
         out[p] = 0.0
@@ -82,23 +83,22 @@ def _plane_kernel(x, faces, cand, kappa, face_E, face_nu, p0, nw, t1, t2, w_bg,
             d_nodes[3 * p + s] = faces[f, s]
             d_blocks[3 * p + s] = 0.0
         tri = faces[f]
-        _face_sphere_into(x, faces, f, kappa, kappa_min, S)
+        face_sphere_into(x, faces, f, kappa, kappa_min, S)
         if S[f, 5] * nw[0] + S[f, 6] * nw[1] + S[f, 7] * nw[2] >= 0.0:
             continue
         RA = S[f, 3]
         dist = (S[f, 0] - p0[0]) * nw[0] + (S[f, 1] - p0[1]) * nw[1] + (S[f, 2] - p0[2]) * nw[2]
         delta = RA - dist
-        if delta <= -h0 and mode == 1:      # geometric MD: nothing beyond a gap of h0
+        if delta <= -rng:                   # beyond the law's fixed range
             continue
         CA = S[f, :3]
         Eh = face_E[f] / (1.0 - face_nu[f] ** 2)
         xc = CA - dist * nw
-        _project(x, tri, xc, t1, t2, T1)
-        _ccw_copy(T1, C1)
+        project(x, tri, xc, t1, t2, T1)
+        ccw_copy(T1, C1)
         res[:] = 0.0
-        st, a, c, _ = md_state(delta, RA, Eh, w_bg, h0, mode)
-        if st != STATE_NONE:
-            integrate_pair(quad, C1, 3, a, c, RA, Eh, w_bg / h0, T1, T1, res, 1.0)
+        Rs = 1.0 / max(S[f, 4], kappa_rep)
+        st = integrate_law(mode, quad, C1, 3, delta, RA, Rs, Eh, w_bg, h0, T1, T1, res, 1.0)[0]
         # patch origin offset in the x_C-centred frame
         ou = (p0[0] - xc[0]) * t1[0] + (p0[1] - xc[1]) * t1[1] + (p0[2] - xc[2]) * t1[2]
         ov = (p0[0] - xc[0]) * t2[0] + (p0[1] - xc[1]) * t2[1] + (p0[2] - xc[2]) * t2[2]
@@ -118,28 +118,27 @@ def _plane_kernel(x, faces, cand, kappa, face_E, face_nu, p0, nw, t1, t2, w_bg,
             nq = clip_convex(C1, 3, Pp, npp, Qp)
             if nq < 3:
                 continue
-            st2, a2, c2, _ = md_state(delta, RA, Eh, pw[k], h0, mode)
-            if st2 != STATE_NONE:
-                integrate_pair(quad, Qp, nq, a2, c2, RA, Eh, pw[k] / h0, T1, T1, res, 1.0)
+            integrate_law(mode, quad, Qp, nq, delta, RA, Rs, Eh, pw[k], h0, T1, T1, res, 1.0)
             if st != STATE_NONE:
-                integrate_pair(quad, Qp, nq, a, c, RA, Eh, w_bg / h0, T1, T1, res, -1.0)
-        area = res[19]
-        if area <= 1e-12 * RA * h0:     # nothing within the interaction discs (up to rounding)
-            continue
+                integrate_law(mode, quad, Qp, nq, delta, RA, Rs, Eh, w_bg, h0, T1, T1, res, -1.0)
+        area = res[AREA]
+        if area <= 1e-12 * RA * h0 and res[ABS1] + res[ABS1 + 1] + res[ABS1 + 2] <= 1e-12 * RA * h0:
+            continue                        # nothing within the interaction discs (rounding)
         out[p, 0] = 1.0
         out[p, 1] = delta
-        out[p, 2] = res[18]
+        out[p, 2] = res[LOAD]
         out[p, 3] = area
         _apply_face(tri, res, n, 1.0, F, node_area, node_normal)
         _mu_from_res(res, mu)
-        _friction_blocks(n, area if area > 0.0 else 0.0, lam_n, lam_t, B)
+        friction_blocks(n, area if area > 0.0 else 0.0, lam_n, lam_t, dt_stiff * res[STIFF], B)
         for s in range(3):
             d_blocks[3 * p + s] = mu[s] * B
 
 
 @njit
 def _bead_kernel(x, faces, cand, kappa, face_E, face_nu, b, Rb, Eb, nub, w, h0, lam_n, lam_t,
-                 kappa_min, mode, quad, F, node_area, node_normal, fr_pairs, fr_blocks, out):
+                 kappa_min, kappa_rep, mode, quad, dt_stiff, F, node_area, node_normal, fr_pairs,
+                 fr_blocks, out):
     T1 = np.empty((3, 2))
     C1 = np.empty((3, 2))
     res = np.empty(N_RES)
@@ -148,6 +147,7 @@ def _bead_kernel(x, faces, cand, kappa, face_E, face_nu, b, Rb, Eb, nub, w, h0, 
     kb = 1.0 / Rb
     S = np.empty((faces.shape[0], N_SPHERE))
     inv_Eb = 0.0 if not math.isfinite(Eb) else (1.0 - nub * nub) / Eb
+    rng = law_range(mode, h0)
     for p in range(cand.shape[0]):
         f = cand[p]
         out[p] = 0.0
@@ -156,13 +156,13 @@ def _bead_kernel(x, faces, cand, kappa, face_E, face_nu, b, Rb, Eb, nub, w, h0, 
             fr_pairs[3 * p + s, 1] = b
             fr_blocks[3 * p + s] = 0.0
         tri = faces[f]
-        _face_sphere_into(x, faces, f, kappa, kappa_min, S)
+        face_sphere_into(x, faces, f, kappa, kappa_min, S)
         RA = S[f, 3]
         kA = S[f, 4]
         CA = S[f, :3]
         d = x[b] - CA
         dist = math.sqrt(d[0] ** 2 + d[1] ** 2 + d[2] ** 2)
-        if RA + Rb - dist <= -h0 and mode == 1:
+        if RA + Rb - dist <= -rng:
             continue
         n = d / dist
         if n[0] * S[f, 5] + n[1] * S[f, 6] + n[2] * S[f, 7] <= 0.0:
@@ -170,27 +170,27 @@ def _bead_kernel(x, faces, cand, kappa, face_E, face_nu, b, Rb, Eb, nub, w, h0, 
         delta = RA + Rb - dist
         Rh = 1.0 / (kA + kb)
         Eh = 1.0 / ((1.0 - face_nu[f] ** 2) / face_E[f] + inv_Eb)
-        st, a, c, _ = md_state(delta, Rh, Eh, w, h0, mode)
+        xc = CA + (RA - 0.5 * delta) * n
+        t1, t2 = frame(n)
+        project(x, tri, xc, t1, t2, T1)
+        ccw_copy(T1, C1)
+        res[:] = 0.0
+        Rs = 1.0 / (max(kA, kappa_rep) + kb)
+        st, a, c = integrate_law(mode, quad, C1, 3, delta, Rh, Rs, Eh, w, h0, T1, T1, res, 1.0)
         if st == STATE_NONE:
             continue
-        xc = CA + (RA - 0.5 * delta) * n
-        t1, t2 = _frame(n)
-        _project(x, tri, xc, t1, t2, T1)
-        _ccw_copy(T1, C1)
-        res[:] = 0.0
-        integrate_pair(quad, C1, 3, a, c, Rh, Eh, w / h0, T1, T1, res, 1.0)
-        area = res[19]
-        if area <= 1e-12 * c * c:
+        area = res[AREA]
+        if area <= 1e-12 * c * c and res[ABS1] + res[ABS1 + 1] + res[ABS1 + 2] <= 0.0:
             continue
         out[p, 0] = st
         out[p, 1] = delta
-        out[p, 2] = res[18]
+        out[p, 2] = res[LOAD]
         out[p, 3] = area
         _apply_face(tri, res, n, 1.0, F, node_area, node_normal)
         for dd in range(3):
-            F[b, dd] += res[18] * n[dd]
+            F[b, dd] += res[LOAD] * n[dd]
         _mu_from_res(res, mu)
-        _friction_blocks(n, area, lam_n, lam_t, B)
+        friction_blocks(n, area, lam_n, lam_t, dt_stiff * res[STIFF], B)
         for s in range(3):
             fr_blocks[3 * p + s] = mu[s] * B
 
@@ -218,12 +218,16 @@ class Plane:
 
     patches: list of dicts {"rect": (u0, v0, u1, v1), "w": w} or {"disc": (uc, vc, r), "w": w}
     in the plane frame (µm, nN/µm). w_background nN/µm (default 0). h0 µm; lambda_n, lambda_t
-    kPa·s/µm (S25); md_mode "geometric" | "full" (see :mod:`.maugis_dugdale`); quadrature
-    "exact" | "gauss7" (see :mod:`.pairs`)."""
+    kPa·s/µm (S25); md_mode "geometric" | "full" (see :mod:`.maugis_dugdale`) or "local" (see
+    :mod:`.local_law`, h0 is then its range h); quadrature "exact" | "gauss7" (see
+    :mod:`.pairs`); dt_stiff s: step of the linearly implicit stiffness and kappa_rep 1/µm the
+    curvature floor of the repulsion (local law; 0 = none, kappa_min)."""
 
     def __init__(self, point, normal, patches=(), w_background=0.0, h0=0.05, lambda_n=0.0,
-                 lambda_t=0.0, kappa_min=1e-3, md_mode="geometric", quadrature="exact"):
+                 lambda_t=0.0, kappa_min=1e-3, md_mode="geometric", quadrature="exact",
+                 dt_stiff=0.0, kappa_rep=0.0):
         self.mode = md_mode_code(md_mode)
+        self.dt_stiff, self.kappa_rep = float(dt_stiff), float(kappa_rep)
         self.quad = quadrature_code(quadrature)
         self.p0 = np.asarray(point, float).copy()
         nw = np.asarray(normal, float)
@@ -264,8 +268,8 @@ class Plane:
         out = np.empty((P, 4))
         _plane_kernel(x, faces, cand, kappa_face, face_E, face_nu, self.p0, self.nw, self.t1,
                       self.t2, self.w_background, self.ptype, self.pgeom, self.pw, self.h0,
-                      self.lambda_n, self.lambda_t, self.kappa_min, self.mode, self.quad, F, node_area,
-                      node_normal, dn, db, out)
+                      self.lambda_n, self.lambda_t, self.kappa_min, self.kappa_rep, self.mode,
+                      self.quad, self.dt_stiff, F, node_area, node_normal, dn, db, out)
         if fric is not None:
             m = np.repeat(out[:, 0] > 0, 3)
             if m.any():
@@ -290,12 +294,14 @@ class Plates:
 class Bead:
     """Rigid (or elastic) sphere of radius R µm centred at global node ``node``.
 
-    E kPa (inf rigid), nu, w nN/µm, h0 µm, lambda_n/lambda_t kPa·s/µm; md_mode and quadrature
-    as for :class:`Plane`."""
+    E kPa (inf rigid), nu, w nN/µm, h0 µm, lambda_n/lambda_t kPa·s/µm; md_mode, quadrature and
+    dt_stiff as for :class:`Plane`."""
 
     def __init__(self, node, R, w=0.0, h0=0.05, E=math.inf, nu=0.0, lambda_n=0.0,
-                 lambda_t=0.0, kappa_min=1e-3, md_mode="geometric", quadrature="exact"):
+                 lambda_t=0.0, kappa_min=1e-3, md_mode="geometric", quadrature="exact",
+                 dt_stiff=0.0, kappa_rep=0.0):
         self.mode = md_mode_code(md_mode)
+        self.dt_stiff, self.kappa_rep = float(dt_stiff), float(kappa_rep)
         self.quad = quadrature_code(quadrature)
         self.node, self.R = int(node), float(R)
         self.w, self.h0, self.E, self.nu = float(w), float(h0), float(E), float(nu)
@@ -314,7 +320,8 @@ class Bead:
         out = np.empty((P, 4))
         _bead_kernel(x, faces, cand, kappa_face, face_E, face_nu, self.node, self.R, self.E,
                      self.nu, self.w, self.h0, self.lambda_n, self.lambda_t, self.kappa_min,
-                     self.mode, self.quad, F, node_area, node_normal, fp, fb, out)
+                     self.kappa_rep, self.mode, self.quad, self.dt_stiff, F, node_area,
+                     node_normal, fp, fb, out)
         if fric is not None:
             m = np.repeat(out[:, 0] > 0, 3)
             if m.any():

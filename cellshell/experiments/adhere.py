@@ -6,56 +6,13 @@ their surfaces are ``adhere.gap`` < h0 apart (Supporting Material DPA step 1, fo
 Steady contact: every 0.1 s the contact area A_c (mean of the two cells' sums of nodal contact
 areas) is sampled; the contact is steady once t ≥ ``adhere.min_time`` and the relative change
 over the last ``adhere.window`` seconds, |ΔA_c|/(A_c·Δt), is below ``adhere.steady_rate`` (1/s).
-The contact front advances in steps, a ring of nodes at a time, with plateaus in between on
-which the nodes move at < 0.01 µm/s. Table S2 doublets at 2562 vertices, R_c in µm (over t
-in s): t_c = 0.15 µm: 2.76 (2–6), 3.46 (8–15), 4.06–4.15 (18–27), 4.49 (29–30), 4.76–4.83
-(33–39), …, 6.58 at 90 s and still growing; t_c = 0.5 µm: 4.07–4.12 (12–24), then 4.75 from
-33 s on. The window must outlast a plateau: the default, 20 s, is longer than the longest one
-measured (12 s). A 2 s window (the previous default) ended the phase on the first plateau:
-for t_c = 0.15 µm, R_c0 = 2.76 µm and F̄_s = 1.74 (at 0.25 nN/s), against 4.83 µm and 2.92
-(at 0.5 nN/s) after 30 s of adhesion (:mod:`.dpa`). At 642 vertices the first trap is
-permanent (Table S2, t_c = 0.15 µm: R_c = 2.745 µm from 2 to 20 s, and F̄_s = 2.10 after a
-2 s or a 20 s window), so the tests use 2 s. A doublet that has not settled by
-``adhere.max_time`` ends ``not_reached``; one that never touches has A_c = 0 and ends
-``not_reached`` too. Reported: A_c (µm²), R_c = √(A_c/π) (µm), both cells'
-areas, steps, wall time.
-
-Measured spreading (Table 1 doublet, w = 0.5 nN/µm, R_c after the given simulated time, CG
-tolerance 0.05 pN):
-
-=========  ===============================================================================
-vertices   R_c (µm)
-=========  ===============================================================================
-642        1.64 from 0.5 to 15 s (3.27 with h0 = 0.2 µm instead of 50 nm, at 5 pN)
-2562       1.65 at 1 s, 2.06 from 3 to 30 s
-10242      1.79 at 1 s, 2.05 at 2 s, 2.44 at 4 s, 2.72 at 6 s, 2.86 at 8 s, still growing
-=========  ===============================================================================
-
-With Table S3's 5 pN the 2562-vertex front kept creeping (2.47 µm at 10 s, 2.86 at 80 s).
-That creep was the pseudo-inertia of the warm-started CG (:mod:`cellshell.solver.pcg`), not
-spreading. At 10242 vertices the two tolerances agree (2.70 against 2.72 µm at 6 s): there
-the front does advance, with edges of ~0.25 µm = 5 h0.
-
-The paper's Fig. 6 implies R_c ≈ 5 µm (w = 0.6, 10242 vertices). The front is lattice
-trapped: h0 = 50 nm is ~1/10 of an edge, the triangles next to a flattened contact leave it
-at a kink (25° at 642 vertices, first free ring 185 nm = 3.7 h0 away), and only the sliver of
-those triangles within h0 feels the Dugdale traction, so a ring joins only when shape change
-has brought it within h0. For Table 1 no further ring joins (2562 vertices, 30 s); for Table
-S2's thin cortex one joins every 2–12 s. R_c therefore depends on h0 and on the mesh. The
-sphere pairs make it worse at the front. At 642 vertices a front pair (a triangle with nodes in and out of
-contact, 1.7–2.1 µm off the axis) has curvature spheres that overlap by δ = 0.17–0.41 µm at
-their closest point x_C; its polygon Q lies 0.8–1.3 µm from x_C, where both the true gap of
-the two triangles and the spheres' rigid gap are −20 to −40 nm (overlapping), but the MD
-disc about x_C (a = √(R̂δ) ≈ 0.7 µm, c slightly larger) ends before Q: such pairs carry no
-force at all. Their spheres (R ≈ 4.5–6 µm) continue the curved free surface into the
-flattened zone, so the Hertz deformation they imply about x_C exists nowhere on the mesh.
-The global asperity about x_C is what makes smooth spheres tile exactly (the Hertz tests);
-an asperity centred on Q with the local gap would not do that (for two smooth spheres it
-integrates to (8/3)Ê√R̂δ^{3/2}, twice Hertz). The pairs are left as the paper defines them;
-a front-pair treatment that keeps the tiling would let the front advance without waiting for
-shape change, and is noted as future work.
-Capping the sphere radius is not the cause (R_max = 1000 µm gives the same R_c at 642
-vertices, with 0.29 µm of interpenetration instead of 0.04 µm).
+A doublet that has not settled by ``adhere.max_time`` ends ``not_reached``; one that never
+touches has A_c = 0 and ends ``not_reached`` too. Reported: A_c (µm²), R_c = √(A_c/π) (µm),
+both cells' areas, steps, wall time. The contact region is that of the contact model
+(``contact.model``): for the local law the region where the gap is below h/2
+(:mod:`cellshell.contact.local_law`). How R_c compares with the liquid (Young–Dupré) limit and
+converges with the mesh, and why the sphere model's front stops on mesh rings, is in
+``docs/validation.md`` (Contact).
 """
 
 from __future__ import annotations
@@ -85,7 +42,7 @@ def setup_doublet(cfg):
     seed = cfg.mesh.rotation_seed
     xa = a.rest_positions(seed, center=(-(R + gap / 2), 0.0, 0.0))
     xb = b.rest_positions(None if seed is None else seed + 1, center=(R + gap / 2, 0.0, 0.0))
-    contact = CellCellContact.from_config([a, b], cfg.contact)
+    contact = CellCellContact.from_config([a, b], cfg.contact, cfg.solver.dt)
     return a, b, contact, np.vstack([xa, xb])
 
 

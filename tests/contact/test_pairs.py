@@ -9,7 +9,8 @@ from cellshell.contact import cell_contact, cell_contact_forces, find_pairs, tri
 from cellshell.contact.maugis_dugdale import (
     MODE_FULL, MODE_GEOMETRIC, md_load, md_solve, md_solve_geometric, md_state,
 )
-from cellshell.contact.pairs import N_RES, _integrate_region, _integrate_region_gauss7
+from cellshell.contact.region import _integrate_region, _integrate_region_gauss7
+from cellshell.contact.slots import N_RES
 from cellshell.mesh import icosphere, random_rotation
 from cellshell.solver.friction import FrictionBuilder
 

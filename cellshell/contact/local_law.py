@@ -1,0 +1,247 @@
+"""Local contact law (``contact.model: local``): a traction–separation law of the local gap
+between two rounded triangles, integrated exactly over their overlap polygon.
+
+Why (the sphere model, :mod:`.maugis_dugdale` about x_C, S1–S6): its Hertz and Dugdale discs
+are centred on the spheres' closest point x_C. A triangle at the edge of a flattened contact
+has a sphere that continues the free surface, so x_C lies an edge length or more off the
+triangles and the discs miss them: the contact front carries no adhesion. Here the pressure
+at a point y of the polygon depends on the gap at y, so every pair feels the gap where it is.
+
+Gap. In the pair frame (normal n along the line of the curvature-sphere centres, as in S5–S6)
+the gap between the two rounded triangles at radius r from the line of centres is, to second
+order in r/R, g(r) = r²/(2R̂) − δ with δ the spheres' approach and R̂ = (κ_α + κ_β)⁻¹ (exact
+for spheres up to r⁴/R³). On a meshed sphere every pair shares one line of centres, so the
+pairs tile one axisymmetric field exactly.
+
+Traction p(g) (> 0 repulsive), kPa:
+
+* repulsion, g < 0: p_r = (Ê/π)·√(−g/R̂_s), the local (Winkler) form whose integral over two
+  spheres is Hertz's P = (4/3)Ê√R̂·δ^{3/2} for every δ (S2's load; its radius is √2·a).
+  R̂_s = R̂ but for flat triangles, whose curvature is floored at 1/R_max for this stiffness
+  only (``contact.R_max``, default the cell radius: a flattened cortex patch is as stiff as a
+  patch of the undeformed cell), while their gap is that of the flat triangle;
+* adhesion (Dugdale, S3–S4): −σ0·s(g) with σ0 = w/h, s = 1 on 0 ≤ g < h − g_r/2 and a linear
+  ramp s = 1 + g/g_r on −g_r ≤ g < 0 (zero below), g_r = RAMP·h. ∫ σ0 s dg = σ0·h = w, so a
+  flat contact separated from its equilibrium (g ≈ −g_r, where the ramp balances the
+  repulsion) costs w per area. Adhesion stops inside the overlap instead of adding to it, so
+  two spheres pull off at DMT's 2πR̂w (the maximum of the adhesive force, reached once the
+  ramp is passed, δ ≥ g_r) less the repulsion at that approach: 2πR̂w·(1 − RAMP/2) for rigid
+  spheres, which cannot pass it. RAMP = 0.04 keeps that within 2 % and the ramp's stiffness
+  σ0/g_r is carried implicitly (:mod:`.pairs`).
+
+The range h is max(h0, h0_edge·ℓ) with ℓ the mean rest edge length of the mesh
+(:class:`cellshell.contact.term.CellCellContact`): a Dugdale zone narrower than a fraction of an
+edge is not resolved and traps the front on mesh rings (cohesive-zone regularisation;
+σ0 = w/h keeps w).
+
+Contact area: the region g < h/2 (g < 0 without adhesion; where the energy density −w(1 − g/h)⁺ of a sloping Dugdale
+zone is half spent: the equivalent sharp contact line). Stiffness k = ∂p/∂δ (repulsion and
+ramp) is integrated too, for the linearly implicit contact of :mod:`.pairs`.
+
+All fields are radial about the line of centres, so area integrals reduce to edge integrals of
+the cumulative G(r) = ∫_0^r f s ds = R̂·H(g(r)), H(g) = ∫_{−δ}^{g} f dg' (closed forms below),
+split where g crosses −g_r, 0, h/2 and h − g_r/2, with 8-point Gauss–Legendre on each piece.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from cellshell._numba import njit
+from cellshell.contact.polygon import affine_bary
+from cellshell.contact.slots import ABS1, AREA, AREA1, LOAD, P1, STIFF
+
+RAMP = 0.04           # g_r / h: width of the adhesion ramp inside the overlap
+MODE_LOCAL = 2        # law code of the kernels (next to maugis_dugdale's MODE_FULL, MODE_GEOMETRIC)
+_x, _w = np.polynomial.legendre.leggauss(5)
+_GX = 0.5 * (_x + 1.0)        # 5-point Gauss–Legendre on [0, 1]: the fields are smooth on each piece
+_GW = 0.5 * _w
+
+
+@njit
+def local_traction(g, R, E, sig0, h, g_r):
+    """p(g) kPa (> 0 repulsive) at local gap g µm; R = R̂ µm, E = Ê kPa, σ0 kPa, h, g_r µm."""
+    p = 0.0
+    if g < 0.0:
+        p = E / math.pi * math.sqrt(-g / R)
+    if g >= h - 0.5 * g_r:
+        return p
+    if g >= 0.0:
+        return p - sig0
+    if g >= -g_r:
+        return p - sig0 * (1.0 + g / g_r)
+    return p
+
+
+@njit
+def _adh_S(g, h, g_r):
+    """Antiderivative of the adhesion shape s(g), S(−∞) = 0, S(∞) = h."""
+    if g < -g_r:
+        return 0.0
+    if g < 0.0:
+        return (g + g_r) ** 2 / (2.0 * g_r)
+    hp = h - 0.5 * g_r
+    if g < hp:
+        return 0.5 * g_r + g
+    return 0.5 * g_r + hp
+
+
+@njit
+def _cumulative(u, delta, R, c, sig0, h, g_r, d15, sd, Sd, out):
+    """G(r) for r² = u of the four fields [repulsion, adhesion, area (g < h/2, or g < 0 if
+    σ0 = 0), stiffness] into out (4,): G = R̂·∫_{−δ}^{g(r)} f dg' (R̂ = R of the gap).
+    Pair constants: c = Ê/(π√R̂_s) of the repulsion, d15 = δ^{3/2}, sd = √δ (δ > 0, else 0),
+    Sd = S(−δ) of the adhesion shape."""
+    g = 0.5 * u / R - delta
+    rep = 0.0
+    stf = 0.0
+    if delta > 0.0:
+        if g < 0.0:
+            q = math.sqrt(-g)
+            rep = c * (2.0 / 3.0) * (d15 - q * q * q)
+            stf = c * (sd - q)
+            lo = -delta if -delta > -g_r else -g_r
+            if g > lo:
+                stf += sig0 / g_r * (g - lo)
+        else:
+            rep = c * (2.0 / 3.0) * d15
+            stf = c * sd + sig0 / g_r * (delta if delta < g_r else g_r)
+    adh = -sig0 * (_adh_S(g, h, g_r) - Sd)
+    ha = 0.5 * h if sig0 > 0.0 else 0.0
+    ga = g if g < ha else ha
+    area = ga + delta if ga + delta > 0.0 else 0.0
+    out[0] = R * rep
+    out[1] = R * adh
+    out[2] = R * area
+    out[3] = R * stf
+
+
+@njit
+def local_outer_radius(delta, R, h, g_r):
+    """Radius beyond which the law is zero: g(r) = h − g_r/2 (0 if there is no such r)."""
+    u = 2.0 * R * (delta + h - 0.5 * g_r)
+    return math.sqrt(u) if u > 0.0 else 0.0
+
+
+@njit
+def integrate_local(Q, nQ, delta, R, Rs, E, sig0, h, g_r, T1, T2, res, sign):
+    """Integrate the local law about the origin (the line of centres) over the convex CCW
+    polygon Q[:nQ] (R = R̂ of the gap, Rs of the repulsion, µm); adds sign × the integrals
+    into the slots of res (:mod:`.slots`):
+    ∫pλ, ∫|p|λ, ∫_{g<h/2} λ for the triangles T1, T2 (3, 2), ∫p, the contact area, ∫∂p/∂δ.
+
+    ∫_Q f dA = Σ_e h_e ∫_e G/r² dl and ∫_Q f y dA = Σ_e ν_e ∫_e G dl (divergence theorem for a
+    radial f), ν_e the outward normal and h_e = y·ν_e of edge e."""
+    if nQ < 3:
+        return
+    I = np.zeros((4, 3))
+    G = np.empty(4)
+    Gc = np.empty(4)
+    ts = np.empty(10)
+    # squared radii where the law changes form: g = −g_r, 0, h/2, h − g_r/2
+    br = np.empty(4)
+    br[0] = 2.0 * R * (delta - g_r)
+    br[1] = 2.0 * R * delta
+    br[2] = 2.0 * R * (delta + (0.5 * h if sig0 > 0.0 else 0.0))
+    br[3] = 2.0 * R * (delta + h - 0.5 * g_r)
+    u_out = br[3]
+    if u_out <= 0.0:
+        return
+    c = E / (math.pi * math.sqrt(Rs))
+    d15 = delta * math.sqrt(delta) if delta > 0.0 else 0.0
+    sd = math.sqrt(delta) if delta > 0.0 else 0.0
+    Sd = _adh_S(-delta, h, g_r)
+    _cumulative(u_out, delta, R, c, sig0, h, g_r, d15, sd, Sd, Gc)
+    for e in range(nQ):
+        px, py = Q[e, 0], Q[e, 1]
+        dx = Q[(e + 1) % nQ, 0] - px
+        dy = Q[(e + 1) % nQ, 1] - py
+        Le = math.sqrt(dx * dx + dy * dy)
+        if Le <= 0.0:
+            continue
+        nux, nuy = dy / Le, -dx / Le
+        he = px * nux + py * nuy
+        A2 = dx * dx + dy * dy
+        B2 = 2.0 * (px * dx + py * dy)
+        C2 = px * px + py * py
+        nt = 1
+        ts[0] = 0.0
+        for k in range(4):
+            if br[k] <= 0.0:
+                continue
+            disc = B2 * B2 - 4.0 * A2 * (C2 - br[k])
+            if disc <= 0.0:
+                continue
+            sq = math.sqrt(disc)
+            for root in ((-B2 - sq) / (2.0 * A2), (-B2 + sq) / (2.0 * A2)):
+                if 0.0 < root < 1.0:
+                    ts[nt] = root
+                    nt += 1
+        ts[nt] = 1.0
+        nt += 1
+        ts[:nt].sort()
+        for k in range(nt - 1):
+            t0 = ts[k]
+            dt = ts[k + 1] - t0
+            if dt <= 0.0:
+                continue
+            tm = t0 + 0.5 * dt
+            um = (px + tm * dx) ** 2 + (py + tm * dy) ** 2
+            lp = dt * Le
+            if um >= u_out:
+                # G constant: h_e∫dl/r² is the subtended angle, ∫ν G dl = ν G·length
+                x0 = px + t0 * dx
+                y0 = py + t0 * dy
+                x1 = px + (t0 + dt) * dx
+                y1 = py + (t0 + dt) * dy
+                dphi = math.atan2(x0 * y1 - y0 * x1, x0 * x1 + y0 * y1)
+                for f in range(4):
+                    I[f, 0] += Gc[f] * dphi
+                    I[f, 1] += nux * Gc[f] * lp
+                    I[f, 2] += nuy * Gc[f] * lp
+                continue
+            for q in range(_GX.shape[0]):
+                t = t0 + dt * _GX[q]
+                wq = dt * _GW[q] * Le
+                yx = px + t * dx
+                yy = py + t * dy
+                u = yx * yx + yy * yy
+                _cumulative(u, delta, R, c, sig0, h, g_r, d15, sd, Sd, G)
+                for f in range(4):
+                    if u > 0.0:
+                        I[f, 0] += wq * he * G[f] / u
+                    I[f, 1] += wq * nux * G[f]
+                    I[f, 2] += wq * nuy * G[f]
+    L1 = np.empty((3, 3))
+    L2 = np.empty((3, 3))
+    affine_bary(T1, L1)
+    affine_bary(T2, L2)
+    for s in range(3):
+        for j in range(2):
+            L = L1 if j == 0 else L2
+            mr = L[s, 0] * I[0, 0] + L[s, 1] * I[0, 1] + L[s, 2] * I[0, 2]
+            ma = L[s, 0] * I[1, 0] + L[s, 1] * I[1, 1] + L[s, 2] * I[1, 2]
+            m1 = L[s, 0] * I[2, 0] + L[s, 1] * I[2, 1] + L[s, 2] * I[2, 2]
+            res[P1 + 3 * j + s] += sign * (mr + ma)
+            res[ABS1 + 3 * j + s] += sign * (mr - ma)
+            res[AREA1 + 3 * j + s] += sign * m1
+    res[LOAD] += sign * (I[0, 0] + I[1, 0])
+    res[AREA] += sign * I[2, 0]
+    res[STIFF] += sign * I[3, 0]
+
+
+def local_load(delta, R, E, w, h, ramp=RAMP):
+    """Closed-form ∫p dA (nN) of the local law over the whole plane for two spheres
+    (R = R̂ µm, E = Ê kPa, w nN/µm, approach δ µm): Hertz's load minus 2πR̂·σ0·∫_{−δ}^{∞} s."""
+    g_r = ramp * h
+    sig0 = w / h
+    out = np.empty(4)
+    dp = max(delta, 0.0)
+    _cumulative(1e300, delta, R, E / (math.pi * math.sqrt(R)), sig0, h, g_r, dp ** 1.5,
+                math.sqrt(dp), _adh_S(-delta, h, g_r), out)
+    return 2.0 * math.pi * (out[0] + out[1])
+
+
+__all__ = ["RAMP", "MODE_LOCAL", "local_traction", "integrate_local", "local_outer_radius", "local_load"]

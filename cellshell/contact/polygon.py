@@ -1,0 +1,127 @@
+"""2D helpers of the pair kernels: the pair frame, projection of a triangle on it,
+barycentric coordinates (pointwise and as affine maps), orientation and disc tests."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from cellshell._numba import njit
+from cellshell.contact.geometry import NGON, clip_convex, ngon, polygon_area
+
+@njit
+def bary(T, yx, yy, out, off):
+    """Barycentric coordinates of (yx, yy) in the 2D triangle T (3, 2) into out[off:off+3]."""
+    ux, uy = T[1, 0] - T[0, 0], T[1, 1] - T[0, 1]
+    vx, vy = T[2, 0] - T[0, 0], T[2, 1] - T[0, 1]
+    wx, wy = yx - T[0, 0], yy - T[0, 1]
+    d = ux * vy - uy * vx
+    l1 = (wx * vy - wy * vx) / d
+    l2 = (ux * wy - uy * wx) / d
+    out[off] = 1.0 - l1 - l2
+    out[off + 1] = l1
+    out[off + 2] = l2
+
+
+@njit
+def frame_into(n, t1, t2):
+    """Fill t1, t2 with unit vectors such that (t1, t2, n) is right-handed orthonormal."""
+    ax = abs(n[0])
+    ay = abs(n[1])
+    az = abs(n[2])
+    # t1 = n × e, e the axis along n's smallest component
+    if ax <= ay and ax <= az:
+        t1[0], t1[1], t1[2] = 0.0, n[2], -n[1]
+    elif ay <= az:
+        t1[0], t1[1], t1[2] = -n[2], 0.0, n[0]
+    else:
+        t1[0], t1[1], t1[2] = n[1], -n[0], 0.0
+    l = math.sqrt(t1[0] ** 2 + t1[1] ** 2 + t1[2] ** 2)
+    t1[0] /= l
+    t1[1] /= l
+    t1[2] /= l
+    t2[0] = n[1] * t1[2] - n[2] * t1[1]
+    t2[1] = n[2] * t1[0] - n[0] * t1[2]
+    t2[2] = n[0] * t1[1] - n[1] * t1[0]
+
+
+@njit
+def frame(n):
+    """Two unit vectors t1, t2 with (t1, t2, n) right-handed orthonormal."""
+    t1 = np.empty(3)
+    t2 = np.empty(3)
+    frame_into(n, t1, t2)
+    return t1, t2
+
+
+@njit
+def project(x, tri, xc, t1, t2, T):
+    for s in range(3):
+        d0 = x[tri[s], 0] - xc[0]
+        d1 = x[tri[s], 1] - xc[1]
+        d2 = x[tri[s], 2] - xc[2]
+        T[s, 0] = d0 * t1[0] + d1 * t1[1] + d2 * t1[2]
+        T[s, 1] = d0 * t2[0] + d1 * t2[1] + d2 * t2[2]
+
+
+@njit
+def outside_disc(T, nT, r):
+    """True if the bounding box of the 2D polygon T[:nT] lies outside the disc of radius r."""
+    lox = hix = T[0, 0]
+    loy = hiy = T[0, 1]
+    for s in range(1, nT):
+        lox = min(lox, T[s, 0])
+        hix = max(hix, T[s, 0])
+        loy = min(loy, T[s, 1])
+        hiy = max(hiy, T[s, 1])
+    dx = lox if lox > 0.0 else (-hix if hix < 0.0 else 0.0)
+    dy = loy if loy > 0.0 else (-hiy if hiy < 0.0 else 0.0)
+    return dx * dx + dy * dy >= r * r
+
+
+@njit
+def ccw_copy(T, out):
+    if polygon_area(T, 3) >= 0.0:
+        for s in range(3):
+            out[s, 0] = T[s, 0]
+            out[s, 1] = T[s, 1]
+    else:
+        for s in range(3):
+            out[s, 0] = T[2 - s, 0]
+            out[s, 1] = T[2 - s, 1]
+
+
+@njit
+def clip_disc(Q, nQ, r, out):
+    """Q ∩ (equal-area NGON of radius r about the origin); returns (count, clipped?)."""
+    rin2 = (r * math.cos(math.pi / NGON)) ** 2
+    inside = True
+    for i in range(nQ):
+        if Q[i, 0] ** 2 + Q[i, 1] ** 2 > rin2:
+            inside = False
+            break
+    if inside:
+        for i in range(nQ):
+            out[i, 0] = Q[i, 0]
+            out[i, 1] = Q[i, 1]
+        return nQ, False
+    G = np.empty((NGON, 2))
+    ngon(0.0, 0.0, r, G)
+    return clip_convex(Q, nQ, G, NGON, out), True
+
+
+
+@njit
+def affine_bary(T, out):
+    """λ_s(y) = out[s, 0] + out[s, 1] y_x + out[s, 2] y_y for the 2D triangle T."""
+    l = np.empty(3)
+    bary(T, 0.0, 0.0, l, 0)
+    for s in range(3):
+        out[s, 0] = l[s]
+    bary(T, 1.0, 0.0, l, 0)
+    for s in range(3):
+        out[s, 1] = l[s] - out[s, 0]
+    bary(T, 0.0, 1.0, l, 0)
+    for s in range(3):
+        out[s, 2] = l[s] - out[s, 0]

@@ -1,0 +1,171 @@
+"""The local contact law (contact.model = local): its analytic limits and its flat-contact energy.
+
+* Hertz: two meshed spheres without adhesion give (4/3)Ê√R̂·δ^{3/2} (every pair shares the
+  line of centres, so the pairs tile the axisymmetric field: exact to rounding).
+* DMT: with adhesion, two spheres in contact (δ ≥ g_r) give Hertz − 2πR̂w, and the largest
+  pulling force is DMT's 2πR̂w.
+* Flat patch: two parallel triangulated sheets (random relative rotation and shift), pulled
+  apart from their equilibrium, cost w per area within 2 % at the edge lengths of the 642,
+  2562 and 10242-vertex cells of R = 6 µm, with the range h = max(h0, 0.25·ℓ) the package uses.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from cellshell.contact import cell_contact, cell_contact_forces, find_pairs, triangle_curvature
+from cellshell.contact.local_law import RAMP, local_load, local_traction
+from cellshell.mesh import icosphere, random_rotation
+
+E, NU = 1.0, 0.3
+EH = 1 / (2 * (1 - NU ** 2))
+
+
+def _spheres(nv, R, delta, seed=1):
+    m = icosphere(nv, R)
+    xa = m.vertices @ random_rotation(seed).T
+    xb = m.vertices @ random_rotation(seed + 1).T + np.array([0, 0, 2 * R - delta])
+    x = np.vstack([xa, xb])
+    faces = np.vstack([m.faces, m.faces + len(xa)])
+    fb = np.repeat(np.array([0, 1], np.int64), len(m.faces))
+    return x, faces, fb, len(xa)
+
+
+def _force_on_b(nv, R, delta, w, h):
+    x, faces, fb, na = _spheres(nv, R, delta)
+    kap = triangle_curvature(x, faces)
+    pairs = find_pairs(x, faces, fb, h + 2 * abs(delta) + 0.1)
+    F, st = cell_contact_forces(x, faces, fb, kap, pairs, [E, E], [NU, NU], w, h,
+                                md_mode="local", kappa_min=1e-3)
+    return F, na, st
+
+
+@pytest.mark.parametrize("nv", [642, 2562])
+@pytest.mark.parametrize("delta", [0.01, 0.05, 0.2])
+def test_hertz_between_meshed_spheres(nv, delta):
+    R = 6.0
+    F, na, st = _force_on_b(nv, R, delta, 0.0, 0.05)
+    ref = 4 / 3 * EH * math.sqrt(R / 2) * delta ** 1.5
+    assert F[na:, 2].sum() == pytest.approx(ref, rel=0.03)       # the issue's bound
+    assert F[na:, 2].sum() == pytest.approx(ref, rel=1e-9)       # the tiling is exact
+    np.testing.assert_allclose(F.sum(0), 0.0, atol=1e-12 * np.abs(F).sum())
+
+
+@pytest.mark.parametrize("delta", [0.02, 0.1, 0.3])
+def test_dmt_load_between_meshed_spheres(delta):
+    R, w, h = 5.0, 0.3, 0.05
+    F, na, st = _force_on_b(642, R, delta, w, h)
+    Rh = R / 2
+    ref = 4 / 3 * EH * math.sqrt(Rh) * delta ** 1.5 - 2 * math.pi * Rh * w
+    assert F[na:, 2].sum() == pytest.approx(ref, rel=1e-8)
+    assert local_load(delta, Rh, EH, w, h) == pytest.approx(ref, rel=1e-12)
+    # torque-free and Newton's third law
+    x, faces, fb, _ = _spheres(642, R, delta)
+    np.testing.assert_allclose(F.sum(0), 0.0, atol=1e-12 * np.abs(F).sum())
+    torque = np.cross(x, F).sum(0)
+    assert np.abs(torque).max() < 1e-10 * np.abs(F).sum() * R
+
+
+def test_sphere_pull_off_is_dmt_from_soft_to_rigid():
+    """The largest pull over the approach (force control) is DMT's 2πR̂w within 2 % for any
+    stiffness: 2πR̂w·(1 − RAMP/2) in the rigid limit, 2πR̂w less Hertz at δ = g_r when soft."""
+    Rh, w, h = 2.5, 0.3, 0.05
+    for Eh in (0.5, 50.0, 5e4, 5e8):
+        d = np.linspace(-h, 0.5, 20001)
+        P = np.array([local_load(di, Rh, Eh, w, h) for di in d])
+        F_dmt = 2 * math.pi * Rh * w
+        assert F_dmt * (1 - RAMP / 2 - 1e-3) <= -P.min() <= F_dmt * (1 + 1e-9), Eh
+    assert -P.min() == pytest.approx(2 * math.pi * Rh * w * (1 - RAMP / 2), rel=1e-3)
+
+
+def test_traction_law_stores_w_and_is_continuous():
+    R, Eh, w, h = 3.0, 56.0, 0.5, 0.1
+    sig0, g_r = w / h, RAMP * h
+    g = np.linspace(-g_r, h, 200001)
+    pa = np.array([local_traction(gi, 1e30, Eh, sig0, h, g_r) for gi in g])   # adhesion only
+    assert -np.trapezoid(pa, g) == pytest.approx(w, rel=1e-4)
+    # continuous across g = 0 and g = −g_r (the jump is at the range's end only)
+    for g0 in (0.0, -g_r):
+        lo, hi = (local_traction(g0 + s, R, Eh, sig0, h, g_r) for s in (-1e-14, 1e-14))
+        assert abs(lo - hi) < 1e-4 * sig0     # the repulsion starts like √(−g)
+
+
+def test_stiffness_is_the_derivative_of_the_load():
+    """∫∂p/∂δ (the implicit contact stiffness) against a centred difference of the load. The
+    stiffness leaves out the negative part, the traction σ0 switching on along the outer circle
+    g = h − g_r/2 as δ grows: −σ0·2πR̂ for two whole spheres."""
+    R, w, h = 5.0, 0.3, 0.05
+    Rh, sig0 = R / 2, w / h
+    for delta in (0.0007, 0.03, 0.2):
+        k = sum(_stiff(642, R, delta, w, h))
+        e = 1e-7
+        dP = (_force_on_b(642, R, delta + e, w, h)[2].total_load
+              - _force_on_b(642, R, delta - e, w, h)[2].total_load) / (2 * e)
+        assert k - 2 * math.pi * Rh * sig0 == pytest.approx(dP, rel=1e-3, abs=1e-3 * k), delta
+
+
+def _stiff(nv, R, delta, w, h):
+    """Per-pair normal stiffness, read back from the friction blocks (dt = 1, no friction)."""
+    from cellshell.solver.friction import FrictionBuilder
+
+    x, faces, fb, na = _spheres(nv, R, delta)
+    kap = triangle_curvature(x, faces)
+    pairs = find_pairs(x, faces, fb, h + 2 * abs(delta) + 0.1)
+    fr = FrictionBuilder(len(x))
+    cell_contact(x, faces, fb, kap, pairs, [E, E], [NU, NU], w, h, fric=fr, md_mode="local",
+                 kappa_min=1e-3, dt_stiff=1.0)
+    # all pairs share the line of centres (z); the 9 blocks of a pair carry weights summing to 1
+    return [b[:, 2, 2].sum() for b in fr._blocks]
+
+
+# ---------------------------------------------------------------- flat patch
+
+def flat_sheet(ell, L, up, rot=0.0, shift=(0.0, 0.0)):
+    """Equilateral triangulation of edge ell of the square [−L/2, L/2]² in the plane z = 0,
+    rotated by rot about z and shifted; faces counter-clockwise seen from +z if up."""
+    h = ell * math.sqrt(3) / 2
+    ni, nj = int(L / ell) + 1, int(L / h) + 1
+    P = np.array([((i + 0.5 * (j % 2)) * ell - L / 2, j * h - L / 2) for j in range(nj) for i in range(ni)])
+    F = []
+    for j in range(nj - 1):
+        for i in range(ni - 1):
+            a, b, c, d = j * ni + i, j * ni + i + 1, (j + 1) * ni + i, (j + 1) * ni + i + 1
+            F += [[a, b, c], [b, d, c]] if j % 2 == 0 else [[a, b, d], [a, d, c]]
+    cr, sr = math.cos(rot), math.sin(rot)
+    P = P @ np.array([[cr, sr], [-sr, cr]]) + np.asarray(shift)
+    F = np.array(F, np.int64)
+    return np.c_[P, np.zeros(len(P))], (F if up else F[:, ::-1].copy())
+
+
+def work_of_separation(ell, seed, w=0.5, h=0.05, E_cc=100.0, R_max=6.0, n=240):
+    """W/(w·area): sheet A (4 × 4 µm, facing +z) under a larger sheet B (facing −z) pulled from
+    the equilibrium separation to beyond the range; also returns the equilibrium separation."""
+    rng = np.random.default_rng(seed)
+    xa, fa = flat_sheet(ell, 4.0, True)
+    xb, fb = flat_sheet(ell, 4.0 + 6 * ell, False, rng.uniform(0, 2 * np.pi), rng.uniform(-ell, ell, 2))
+    A = 0.5 * np.linalg.norm(np.cross(xa[fa[:, 1]] - xa[fa[:, 0]], xa[fa[:, 2]] - xa[fa[:, 0]]), axis=1).sum()
+    faces = np.vstack([fa, fb + len(xa)])
+    body = np.repeat(np.array([0, 1], np.int64), [len(fa), len(fb)])
+    s = np.linspace(-0.3 * h - 0.03, 1.05 * h + 0.01, n)
+    Fz = np.empty(n)
+    for k, sk in enumerate(s):
+        x = np.vstack([xa, xb + np.array([0, 0, sk])])
+        kap = triangle_curvature(x, faces)
+        F = np.zeros_like(x)
+        cell_contact(x, faces, body, kap, find_pairs(x, faces, body, h + 0.1), [E_cc, E_cc],
+                     [1 / 3, 1 / 3], w, h, F=F, kappa_min=1e-3, kappa_rep=1 / R_max, md_mode="local")
+        Fz[k] = F[: len(xa), 2].sum()              # > 0: A pulled towards B
+    k = np.nonzero((Fz[:-1] <= 0) & (Fz[1:] > 0))[0][-1]
+    s_eq = s[k] - Fz[k] * (s[k + 1] - s[k]) / (Fz[k + 1] - Fz[k])
+    m = s > s_eq
+    return np.trapezoid(np.r_[0.0, Fz[m]], np.r_[s_eq, s[m]]) / (A * w), s_eq
+
+
+@pytest.mark.parametrize("ell", [0.9, 0.45, pytest.param(0.23, marks=pytest.mark.slow)])
+def test_flat_patch_work_of_separation_is_w(ell):
+    h = max(0.05, 0.25 * ell)
+    for seed in range(2):
+        W, s_eq = work_of_separation(ell, seed, h=h)
+        assert W == pytest.approx(1.0, abs=0.02), (ell, seed, s_eq)
+        assert abs(s_eq) < 0.5 * h                  # the sheets barely interpenetrate
