@@ -51,13 +51,13 @@ import numpy as np
 
 from cellshell._numba import njit
 from cellshell.contact.polygon import affine_bary
+from cellshell.contact.quadrature import GL8_W, GL8_X
 from cellshell.contact.slots import ABS1, AREA, AREA1, LOAD, P1, STIFF
 
 RAMP = 0.04           # g_r / h: width of the adhesion ramp inside the overlap
 MODE_LOCAL = 2        # law code of the kernels (next to maugis_dugdale's MODE_FULL, MODE_GEOMETRIC)
-_x, _w = np.polynomial.legendre.leggauss(5)
-_GX = 0.5 * (_x + 1.0)        # 5-point Gauss–Legendre on [0, 1]: the fields are smooth on each piece
-_GW = 0.5 * _w
+_GX = GL8_X.copy()            # 8-point Gauss–Legendre on [0, 1] on each piece of an edge
+_GW = GL8_W.copy()
 
 
 @njit

@@ -67,7 +67,7 @@ from cellshell.contact.local_law import MODE_LOCAL
 from cellshell.contact.maugis_dugdale import MODE_FULL, MODE_GEOMETRIC, STATE_NONE
 from cellshell.contact.polygon import ccw_copy, frame_into, project
 from cellshell.contact.region import quadrature_code
-from cellshell.contact.slots import ABS1, AREA, N_RES, STIFF
+from cellshell.contact.slots import ABS1, ABS2, AREA, AREA1, AREA2, LOAD, N_RES, P1, P2, STIFF
 
 N_SPHERE = 12   # columns of the per-face sphere table, see face_sphere_into
 @njit
@@ -217,30 +217,30 @@ def _cell_contact_kernel(x, faces, face_body, kappa, pairs, E_body, nu_body, w_m
         pair_out[p, 1] = delta
         pair_out[p, 2] = a
         pair_out[p, 3] = c
-        pair_out[p, 4] = res[18]
+        pair_out[p, 4] = res[LOAD]
         pair_out[p, 5] = area
         for s in range(3):
             i = ta[s]
             k = tb[s]
             for dd in range(3):
-                F[i, dd] -= res[s] * n[dd]
-                F[k, dd] += res[3 + s] * n[dd]
-                node_normal[i, dd] += res[12 + s] * n[dd]
-                node_normal[k, dd] -= res[15 + s] * n[dd]
-            node_area[i] += res[12 + s]
-            node_area[k] += res[15 + s]
+                F[i, dd] -= res[P1 + s] * n[dd]
+                F[k, dd] += res[P2 + s] * n[dd]
+                node_normal[i, dd] += res[AREA1 + s] * n[dd]
+                node_normal[k, dd] -= res[AREA2 + s] * n[dd]
+            node_area[i] += res[AREA1 + s]
+            node_area[k] += res[AREA2 + s]
         # friction weights μ (|p|-weighted barycentric), S24
         for s in range(3):
-            m1 = res[6 + s] if res[6 + s] > 0.0 else 0.0
-            m2 = res[9 + s] if res[9 + s] > 0.0 else 0.0
+            m1 = res[ABS1 + s] if res[ABS1 + s] > 0.0 else 0.0
+            m2 = res[ABS2 + s] if res[ABS2 + s] > 0.0 else 0.0
             mu[s] = m1
             mu[3 + s] = m2
         s1 = mu[0] + mu[1] + mu[2]
         s2 = mu[3] + mu[4] + mu[5]
         if s1 <= 0.0 or s2 <= 0.0:      # no pressure (w = 0 at r ≥ a): area weights
             for s in range(3):
-                mu[s] = max(res[12 + s], 0.0)
-                mu[3 + s] = max(res[15 + s], 0.0)
+                mu[s] = max(res[AREA1 + s], 0.0)
+                mu[3 + s] = max(res[AREA2 + s], 0.0)
             s1 = mu[0] + mu[1] + mu[2]
             s2 = mu[3] + mu[4] + mu[5]
         friction_blocks(n, area, lam_n, lam_t, dt_stiff * res[STIFF], B)

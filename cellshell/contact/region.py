@@ -15,6 +15,7 @@ from cellshell.contact.geometry import MAXV, fan_triangles
 from cellshell.contact.maugis_dugdale import md_pressure
 from cellshell.contact.polygon import affine_bary, bary, clip_disc
 from cellshell.contact.quadrature import GAUSS7_BARY, GAUSS7_W, GL8_W, GL8_X
+from cellshell.contact.slots import ABS1, AREA, AREA1, LOAD, P1
 
 _QB = GAUSS7_BARY.copy()
 _QW = GAUSS7_W.copy()
@@ -202,11 +203,11 @@ def _integrate_region(Q, nQ, a, c, R, E, sig0, T1, T2, res, sign):
             mH = L[s, 0] * I[0, 0] + L[s, 1] * I[0, 1] + L[s, 2] * I[0, 2]
             ma = L[s, 0] * I[1, 0] + L[s, 1] * I[1, 1] + L[s, 2] * I[1, 2]
             m1 = L[s, 0] * I[2, 0] + L[s, 1] * I[2, 1] + L[s, 2] * I[2, 2]
-            res[j + s] += sign * (mH + ma)
-            res[6 + j + s] += sign * (mH - ma)
-            res[12 + j + s] += sign * m1
-    res[18] += sign * (I[0, 0] + I[1, 0])
-    res[19] += sign * I[2, 0]
+            res[P1 + j + s] += sign * (mH + ma)
+            res[ABS1 + j + s] += sign * (mH - ma)
+            res[AREA1 + j + s] += sign * m1
+    res[LOAD] += sign * (I[0, 0] + I[1, 0])
+    res[AREA] += sign * I[2, 0]
 
 
 @njit
@@ -237,11 +238,11 @@ def _integrate_region_gauss7(Q, nQ, a, c, R, E, sig0, T1, T2, res, sign):
                 bary(T1, yx, yy, lam, 0)
                 bary(T2, yx, yy, lam, 3)
                 for s in range(6):
-                    res[s] -= sig0 * wq * lam[s]
-                    res[6 + s] += sig0 * wq * lam[s]
-                    res[12 + s] += wq * lam[s]
-                res[18] -= sig0 * wq
-                res[19] += wq
+                    res[P1 + s] -= sig0 * wq * lam[s]
+                    res[ABS1 + s] += sig0 * wq * lam[s]
+                    res[AREA1 + s] += wq * lam[s]
+                res[LOAD] -= sig0 * wq
+                res[AREA] += wq
     # (ii) correction p(r) + σ0 over Q ∩ {r < a}
     if a <= 0.0:
         return
@@ -275,9 +276,9 @@ def _integrate_region_gauss7(Q, nQ, a, c, R, E, sig0, T1, T2, res, sign):
                         bary(T1, yx, yy, lam, 0)
                         bary(T2, yx, yy, lam, 3)
                         for s in range(6):
-                            res[s] += (p + sig0) * wq * lam[s]
-                            res[6 + s] += (abs(p) - sig0) * wq * lam[s]
-                        res[18] += (p + sig0) * wq
+                            res[P1 + s] += (p + sig0) * wq * lam[s]
+                            res[ABS1 + s] += (abs(p) - sig0) * wq * lam[s]
+                        res[LOAD] += (p + sig0) * wq
 
 
 QUAD_EXACT, QUAD_GAUSS7 = 0, 1

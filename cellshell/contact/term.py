@@ -60,10 +60,11 @@ class CellCellContact:
         # the range of the law: h0, or for the local law at least h0_edge mean edge lengths
         self.h = max(self.h0, float(h0_edge) * self.edge) if md_mode == "local" else self.h0
         self.dt_stiff = float(dt_stiff) if md_mode == "local" else 0.0
-        # the local law acts only where the two rounded triangles are within h (their caps
-        # bulge at most ~ρ²/2R ≪ 0.05 µm past the flat triangles); the sphere model's discs
-        # reach triangles up to its spheres' overlap apart
-        self.detector = ContactDetector(margin=self.h + (0.05 if md_mode == "local" else overlap), skin=skin)
+        # margin h + overlap: the sphere model's discs reach triangles up to its spheres' overlap
+        # apart, and the local law's gap is that of the rounded triangles, whose caps bulge past
+        # the flat ones (h + 0.05 µm missed pairs at the edge of the adhesive zone: a liquid
+        # doublet read R_c 6 % low, docs/validation.md)
+        self.detector = ContactDetector(margin=self.h + overlap, skin=skin)
         n = sum(c.n for c in cells)
         self.node_area = np.zeros(n)
         self.node_normal = np.zeros((n, 3))
