@@ -87,11 +87,11 @@ def liquid():
 @pytest.mark.slow
 @pytest.mark.parametrize("ratio", [
     pytest.param(0.25, marks=pytest.mark.xfail(strict=True, reason=(
-        "642 vertices: R_c = 3.37 µm against 2.92 (+16 %, benchmark): the adhesive range of one "
+        "642 vertices: R_c = 3.37 µm against 2.92 (+16 %, benchmark, margin h + 0.05 µm): the range of one "
         "edge (0.9 µm) widens a shallow (29°) contact; docs/validation.md"))),
     1.0,
     pytest.param(1.5, marks=pytest.mark.xfail(strict=True, reason=(
-        "642 vertices: R_c = 5.51 µm against 6.60 (−16 %, benchmark): at a 76° contact angle the "
+        "642 vertices: R_c = 5.51 µm against 6.60 (−16 %, benchmark, margin h + 0.05 µm): at a 76° angle the "
         "front still stops on a mesh ring with the range of one edge; docs/validation.md"))),
 ])
 def test_liquid_doublet_reaches_truncated_spheres(liquid, ratio):
