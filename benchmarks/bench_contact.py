@@ -62,6 +62,7 @@ def main():
     print(f"ContactDetector.pairs (reuse){timeit(lambda: det.pairs(x, faces, fb), 200):8.3f} ms")
     print(f"cell_contact geometric MD    {timeit(lambda: contact('geometric')):8.2f} ms")
     print(f"cell_contact full MD         {timeit(lambda: contact('full')):8.2f} ms")
+    print(f"cell_contact local law       {timeit(lambda: contact('local')):8.2f} ms  (range h0)")
     pl = Plane([0, 0, -5.9], [0, 0, 1], w_background=0.3)
     print(f"Plane.add_contact (all faces){timeit(lambda: pl.add_contact(x, faces, kap, 1.0, 1/3)):8.2f} ms")
 
