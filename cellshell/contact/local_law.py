@@ -50,7 +50,7 @@ import math
 import numpy as np
 
 from cellshell._numba import njit
-from cellshell.contact.polygon import affine_bary
+from cellshell.contact.polygon import affine_bary, edge_splits
 from cellshell.contact.quadrature import GL8_W, GL8_X
 from cellshell.contact.slots import ABS1, AREA, AREA1, LOAD, P1, STIFF
 
@@ -163,25 +163,7 @@ def integrate_local(Q, nQ, delta, R, Rs, E, sig0, h, g_r, T1, T2, res, sign):
             continue
         nux, nuy = dy / Le, -dx / Le
         he = px * nux + py * nuy
-        A2 = dx * dx + dy * dy
-        B2 = 2.0 * (px * dx + py * dy)
-        C2 = px * px + py * py
-        nt = 1
-        ts[0] = 0.0
-        for k in range(4):
-            if br[k] <= 0.0:
-                continue
-            disc = B2 * B2 - 4.0 * A2 * (C2 - br[k])
-            if disc <= 0.0:
-                continue
-            sq = math.sqrt(disc)
-            for root in ((-B2 - sq) / (2.0 * A2), (-B2 + sq) / (2.0 * A2)):
-                if 0.0 < root < 1.0:
-                    ts[nt] = root
-                    nt += 1
-        ts[nt] = 1.0
-        nt += 1
-        ts[:nt].sort()
+        nt = edge_splits(px, py, dx, dy, br, ts)
         for k in range(nt - 1):
             t0 = ts[k]
             dt = ts[k + 1] - t0

@@ -125,3 +125,30 @@ def affine_bary(T, out):
     bary(T, 0.0, 1.0, l, 0)
     for s in range(3):
         out[s, 2] = l[s] - out[s, 0]
+
+
+@njit
+def edge_splits(px, py, dx, dy, radii2, ts):
+    """Split the edge y(t) = p + t·d, t ∈ [0, 1], where |y|² crosses each of radii2 (µm², those
+    ≤ 0 ignored): writes the sorted parameters 0 = t_0 ≤ … ≤ t_{n−1} = 1 into ts (length
+    ≥ 2·len(radii2) + 2) and returns n."""
+    A2 = dx * dx + dy * dy
+    B2 = 2.0 * (px * dx + py * dy)
+    C2 = px * px + py * py
+    nt = 1
+    ts[0] = 0.0
+    for k in range(radii2.shape[0]):
+        if radii2[k] <= 0.0:
+            continue
+        disc = B2 * B2 - 4.0 * A2 * (C2 - radii2[k])
+        if disc <= 0.0:
+            continue
+        sq = math.sqrt(disc)
+        for root in ((-B2 - sq) / (2.0 * A2), (-B2 + sq) / (2.0 * A2)):
+            if 0.0 < root < 1.0:
+                ts[nt] = root
+                nt += 1
+    ts[nt] = 1.0
+    nt += 1
+    ts[:nt].sort()
+    return nt

@@ -13,7 +13,7 @@ import numpy as np
 from cellshell._numba import njit
 from cellshell.contact.geometry import MAXV, fan_triangles
 from cellshell.contact.maugis_dugdale import md_pressure
-from cellshell.contact.polygon import affine_bary, bary, clip_disc
+from cellshell.contact.polygon import affine_bary, bary, clip_disc, edge_splits
 from cellshell.contact.quadrature import GAUSS7_BARY, GAUSS7_W, GL8_W, GL8_X
 from cellshell.contact.slots import ABS1, AREA, AREA1, LOAD, P1
 
@@ -109,6 +109,9 @@ def _integrate_region(Q, nQ, a, c, R, E, sig0, T1, T2, res, sign):
     if eps < 0.0:
         eps = 0.0
     Ja = _J(a * a, eps) if a > 0.0 else 0.0
+    rad2 = np.empty(2)
+    rad2[0] = a * a
+    rad2[1] = c * c
     for e in range(nQ):
         px, py = Q[e, 0], Q[e, 1]
         dx = Q[(e + 1) % nQ, 0] - px
@@ -118,26 +121,10 @@ def _integrate_region(Q, nQ, a, c, R, E, sig0, T1, T2, res, sign):
             continue
         nux, nuy = dy / Le, -dx / Le
         he = px * nux + py * nuy
-        # split points: r(t) = a, r(t) = c
         A2 = dx * dx + dy * dy
         B2 = 2.0 * (px * dx + py * dy)
         C2 = px * px + py * py
-        nt = 1
-        ts[0] = 0.0
-        for rad in (a, c):
-            if rad <= 0.0:
-                continue
-            disc = B2 * B2 - 4.0 * A2 * (C2 - rad * rad)
-            if disc <= 0.0:
-                continue
-            sq = math.sqrt(disc)
-            for root in ((-B2 - sq) / (2.0 * A2), (-B2 + sq) / (2.0 * A2)):
-                if 0.0 < root < 1.0:
-                    ts[nt] = root
-                    nt += 1
-        ts[nt] = 1.0
-        nt += 1
-        ts[:nt].sort()
+        nt = edge_splits(px, py, dx, dy, rad2, ts)     # split where r(t) = a and r(t) = c
         for k in range(nt - 1):
             t0 = ts[k]
             dt = ts[k + 1] - t0
