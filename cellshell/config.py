@@ -113,7 +113,7 @@ class ContactParams(_Section):
     lambda_t: Quantity("kPa*s/um", ge=0) = _f(0.05, "tangential cell-cell friction (Table S3)")
     skin: Quantity("um", gt=0) = _f(0.1, "Verlet skin of contact detection (beyond h0)")
     R_max: Quantity("um", gt=0) | None = _f(
-        None, "largest curvature-sphere radius of a cortex triangle (null = the cell radius R)")
+        None, "largest curvature-sphere radius of a cortex triangle (local model: of its repulsion only; null = the cell radius R)")
     quadrature: Literal["exact", "gauss7"] = _f(
         "exact", "sphere model's pair integration: exact edge integrals, or gauss7 (the paper's 7-point rule)")
     model: Literal["local", "sphere"] = _f(

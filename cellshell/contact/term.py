@@ -27,9 +27,8 @@ class CellCellContact:
     lambda_t kPa·s/µm (S25); skin µm; quadrature "exact" | "gauss7" (:mod:`.pairs`); md_mode
     "local" (:mod:`.local_law`, range h = max(h0, h0_edge·ℓ), ℓ the mean edge length, and the
     contact stiffness implicit with step dt_stiff s) or "geometric" | "full" (sphere model,
-    range h0). Candidate
-    pairs are searched within h0 + ``overlap`` (µm):
-    two overlapping surfaces have interacting triangles up to δ apart.
+    range h0). Candidate pairs are searched within h + ``overlap`` (µm): two overlapping
+    surfaces have interacting triangles up to δ apart.
 
     ``R_max`` (µm) caps each triangle's curvature-sphere radius (the kernels' κ floor is
     1/R_max). Between flattened triangles the sphere–sphere Hertz pressure vanishes like
