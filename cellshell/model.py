@@ -8,7 +8,7 @@ cortex viscosity (S22). All of them derive from one energy
 
 so the resting state is well defined as its minimum.
 
-Resting state (DESIGN.md, "Resting state"). Rest lengths d*, rest angles θ* and V* come from
+Resting state (docs/design.md, "Cortex and cytoplasm"). Rest lengths d*, rest angles θ* and V* come from
 the ideal icosphere of radius R. On that mesh the spring and bending forces vanish, but the
 discrete tension −γ·∂A/∂x does not exactly balance the pressure P°·∂V/∂x node by node (the
 discrete mean curvature varies by ~1e-5 relative, and ∂A/∂x has small tangential parts), so a

@@ -4,7 +4,7 @@ Maugis–Dugdale contact, Hertz, shell stiffness.
 Plain, vectorised numpy functions (scalars or arrays broadcast) in the canonical units:
 length µm, force nN, modulus / pressure kPa (= nN/µm²), tension / adhesion energy nN/µm.
 Equation numbers refer to the paper (1–6 main text, S1–S32 Supporting Material); the
-Maugis–Dugdale equations are those written out in DESIGN.md (Maugis 1992; Johnson & Greenwood
+Maugis–Dugdale equations are those written out in docs/design.md (Maugis 1992; Johnson & Greenwood
 1997).
 
 Sign conventions (they differ between sources, so each function states its own):
@@ -122,9 +122,9 @@ def F_s_norm(F_s, R_hat, w):
 
 
 def kappa(t_c, E_c, R_hat, w):
-    """Dimensionless cortex thickness κ = t_c·sqrt(E_c/(R̂·w)) [-] (Results; DESIGN.md).
+    """Dimensionless cortex thickness κ = t_c·sqrt(E_c/(R̂·w)) [-] (Results; docs/design.md).
 
-    The paper prints Ê under the root; DESIGN.md takes the cortex modulus E_c, which is what
+    The paper prints Ê under the root; docs/design.md takes the cortex modulus E_c, which is what
     reproduces the paper's κ ≈ 0.87 for Table 1 (R̂ = 3, E_c = 15, t_c = 0.3, w = 0.6), and
     what makes Eq. 1 a function of κ alone.
     ``t_c`` [µm], ``E_c`` [kPa], ``R_hat`` [µm], ``w`` [nN/µm].
@@ -385,7 +385,7 @@ def md_scales(R_hat, E_hat, w):
 
 
 # --------------------------------------------------------------------------------------------
-# Maugis–Dugdale solution (DESIGN.md). Parametrised by φ = arcsec m ∈ [0, π/2): m = sec φ,
+# Maugis–Dugdale solution (docs/design.md). Parametrised by φ = arcsec m ∈ [0, π/2): m = sec φ,
 # sqrt(m² − 1) = tan φ, so the unbounded m ∈ [1, ∞) becomes a bounded interval and the small
 # differences near m = 1 are evaluated without cancellation.
 # --------------------------------------------------------------------------------------------
@@ -438,7 +438,7 @@ def _md_phi_scalar(lam, a_bar):
 
 
 def md_curve(lam, a_bar):
-    """Maugis–Dugdale solution at given λ and ā: returns (m, P̄, Δ̄) [-] (DESIGN.md).
+    """Maugis–Dugdale solution at given λ and ā: returns (m, P̄, Δ̄) [-] (docs/design.md).
 
     Solves (λā²/2)·[(m² − 2)·arcsec m + sqrt(m² − 1)] + (4λ²ā/3)·[sqrt(m² − 1)·arcsec m − m + 1] = 1
     for m = c/a ≥ 1 (unique: the left side increases monotonically from 0 at m = 1), then

@@ -19,7 +19,7 @@ solver:
 ma:
   R_p: 3.5            # µm, pipette inner radius (Table S1)
   R_r: 0.5            # µm, rounding radius of the tip torus (Table S1)
-  k_p: 40.0           # kPa/µm, wall stiffness (Table S1 prints kPa·s/µm, text kPa/mm: typos, see DESIGN.md)
+  k_p: 40.0           # kPa/µm, wall stiffness (Table S1 prints kPa·s/µm, text kPa/mm: typos, see docs/design.md)
   lambda_n_p: 5.0     # kPa·s/µm, normal cell-pipette friction (Table S1)
   lambda_t_p: 0.1     # kPa·s/µm, tangential cell-pipette friction (Table S1)
   rate: "25 Pa/s"     # dΔP/dt = 0.025 kPa/s (Table S1)

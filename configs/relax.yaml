@@ -1,6 +1,6 @@
 # Free relaxation of one randomly perturbed S180 cell back to its rest state (no contacts).
 # Physics: Table 1 (cell) + Table S3 (viscosities). A free cell must come to rest with the
-# rest state defined by the mechanics (DESIGN.md). Units: canonical unless a unit string.
+# rest state defined by the mechanics (docs/design.md). Units: canonical unless a unit string.
 cell:
   R: 6.0              # µm, cell radius (Table 1)
   E_c: 15.0           # kPa, cortex Young's modulus (Table 1)

@@ -1,6 +1,6 @@
 # Quick variant of relax.yaml: same physics (Table 1 + Table S3), coarse 642-vertex mesh.
 # Physics: Table 1 (cell) + Table S3 (viscosities). A free cell must come to rest with the
-# rest state defined by the mechanics (DESIGN.md). Units: canonical unless a unit string.
+# rest state defined by the mechanics (docs/design.md). Units: canonical unless a unit string.
 cell:
   R: 6.0              # µm, cell radius (Table 1)
   E_c: 15.0           # kPa, cortex Young's modulus (Table 1)

@@ -15,7 +15,7 @@ from cellshell.theory import inflation_strain
 
 def test_free_cell_is_at_rest():
     """γ = 0.4 nN/µm: from the resting state the largest speed stays < 1e-6 µm/s for 1000 steps
-    and every vertex within 0.5% of R from the centroid (DESIGN.md, resting state)."""
+    and every vertex within 0.5% of R from the centroid (docs/design.md, resting state)."""
     cfg = load_config(None, ["mesh.vertices=642", "cell.gamma=0.4", "solver.F_res=1e-9"])
     cell = make_cell(cfg)
     x = cell.rest_positions(rotation_seed=5, center=(1.0, -2.0, 0.5))

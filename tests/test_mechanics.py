@@ -85,7 +85,7 @@ def test_kernels_match_numpy_references(perturbed):
     np.testing.assert_allclose(geometry.volume(x, m.faces), V, rtol=1e-13)
     np.testing.assert_allclose(geometry.area_gradient(x, m.faces), gA, atol=1e-12)
     np.testing.assert_allclose(geometry.volume_gradient(x, m.faces), gV, atol=1e-12)
-    # the area gradient is the cotangent-Laplacian mean-curvature normal (DESIGN.md)
+    # the area gradient is the cotangent-Laplacian mean-curvature normal (docs/design.md)
     np.testing.assert_allclose(gA, naive.cotan_mean_curvature_normal(x, m.faces), atol=1e-10)
     np.testing.assert_allclose(geometry.mixed_areas(x, m.faces), naive.mixed_areas(x, m.faces), rtol=1e-10)
 

@@ -12,7 +12,7 @@ of the liquid-drop reference, where the cell outside is a free sphere truncated 
 Where parts overlap, the deepest penetration wins.
 
 Wall contact (S31): a node inside the wall by δ_i > 0 gets F = k_p·A_i·δ_i·n̂_c(x_i), n̂_c the
-outward normal of the wall surface at the node's closest point (k_p kPa/µm, DESIGN.md), and
+outward normal of the wall surface at the node's closest point (k_p kPa/µm, docs/design.md), and
 the drag Λ_i^p = A_i[λ_n^p n̂n̂ᵀ + λ_t^p(I − n̂n̂ᵀ)] (S32) on its diagonal block. A_i is the
 mixed Voronoi area. S31 samples the wall at the nodes only; the tip torus (R_r = 0.5 µm) is
 about one edge long at 2562 vertices, and a soft cortex then lets edges cut through it (nodes

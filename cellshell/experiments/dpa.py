@@ -11,7 +11,7 @@ over the nodes (Supporting Material):
   that moment (the ramp is slow against the rapid detachment, so F_s is the pull-off force
   within the ramp's resolution). Optionally, once A_c falls below ``dpa.slow_fraction``·A_c0 (the
   contact starts to give way) the ramp continues at ``dpa.slow_factor``·rate (default 1: the
-  paper's single ramp). Reported: F_s nN, F̄_s = F_s/(πR̂w), κ = t_c·√(E_c/(R̂w)) (DESIGN.md),
+  paper's single ramp). Reported: F_s nN, F̄_s = F_s/(πR̂w), κ = t_c·√(E_c/(R̂w)) (docs/design.md),
   R_c0, and the F–R_c history.
   CG tolerance: ``solver.F_res`` = 0.05 pN in both phases, not the 5 pN of Tables S2–S3. The
   warm-started PCG keeps a node's last velocity for as long as its force imbalance stays under

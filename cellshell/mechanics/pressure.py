@@ -3,7 +3,7 @@
 Nodal pressure force (S19): F_i = n̂_i·A_i·(P^γ_i + P° + P^v) with
 P^γ_i = −2γ·κ_i (S17), P^v = −K·(V − V*)/V* (S18), P° = 2γ/R (constant, keeps the free cell at rest).
 
-Discrete reading (DESIGN.md): the tension term uses the cotangent mean-curvature normal,
+Discrete reading (docs/design.md): the tension term uses the cotangent mean-curvature normal,
 2κ_i·A_i·n̂_i = ∂A/∂x_i, so F^γ = −γ·∂A/∂x — the exact force of the energy γ·A (A the cortex
 area). The pressure terms use n̂_i·A_i = ∂V/∂x_i, so F^P = (P° + P^v)·∂V/∂x — the exact force of
 the energy −P°·V + ½K(V − V*)²/V*. For P° we take the discrete form of 2γ/R that balances the

@@ -1,4 +1,4 @@
-"""The MD law (S1–S4; DESIGN.md dimensionless form) against the parametric curve and limits."""
+"""The MD law (S1–S4; docs/design.md dimensionless form) against the parametric curve and limits."""
 
 import math
 
