@@ -165,3 +165,30 @@ def test_mesh_force_is_gradient_of_law_energy(w):
         pl.add_contact(x, m.faces, kap, E, nu, F=F)
         dUdz = (law.energy(R - (zc + hstep), R) - law.energy(R - (zc - hstep), R)) / (2 * hstep)
         assert F[:, 2].sum() == pytest.approx(-dUdz, rel=1e-5, abs=1e-9)
+
+
+@pytest.mark.parametrize("delta", [-0.02, 0.005, 0.05])
+def test_local_law_on_an_adhesive_plane_and_patch(delta):
+    """Local law (md_mode="local") on a rigid plane: the mesh sums to the closed-form load of
+    the sphere R̂ = R on a plane, Hertz − 2πR̂σ0∫s (:func:`local_load`); a patch with w_p on a
+    background w_bg covering the whole contact gives the load at w_p; Newton's third law for a
+    bead (the bead node gets −Σ f_i)."""
+    from cellshell.contact.local_law import local_load
+
+    E, nu, w, h = 1.0, 0.5, 0.3, 0.05
+    Eh = E / (1 - nu ** 2)
+    x, faces, kap = _sphere_above_plane(delta)
+    ref = local_load(delta, R, Eh, w, h)
+    F = np.zeros_like(x)
+    Plane([0, 0, 0], [0, 0, 1], w_background=w, h0=h, md_mode="local").add_contact(x, faces, kap, E, nu, F=F)
+    assert F[:, 2].sum() == pytest.approx(ref, rel=1e-8)
+    F = np.zeros_like(x)
+    Plane([0, 0, 0], [0, 0, 1], patches=[{"disc": (0.0, 0.0, 3.0), "w": w}], w_background=0.1, h0=h,
+          md_mode="local").add_contact(x, faces, kap, E, nu, F=F)
+    assert F[:, 2].sum() == pytest.approx(ref, rel=2e-3)     # 32-gon patch, contact radius ~1 µm
+    # a rigid bead of the same radius below the sphere: R̂ = R/2, the two-sphere closed form
+    xb = np.vstack([x, [0.0, 0.0, -R]])
+    F = np.zeros_like(xb)
+    Bead(len(x), R, w=w, h0=h, md_mode="local").add_contact(xb, faces, kap, E, nu, F=F)
+    assert F[:-1, 2].sum() == pytest.approx(local_load(delta, R / 2, Eh, w, h), rel=1e-8)
+    np.testing.assert_allclose(F.sum(0), 0.0, atol=1e-12 * np.abs(F).sum())
