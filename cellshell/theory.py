@@ -20,7 +20,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.optimize import brentq, minimize_scalar
+from scipy.optimize import brentq
+
+from cellshell.contact.maugis_dugdale import md_branch, md_m_of_abar, md_pulloff_bar
 
 __all__ = [
     "R_hat", "E_hat_cell", "E_hat_pair",
@@ -385,56 +387,13 @@ def md_scales(R_hat, E_hat, w):
 
 
 # --------------------------------------------------------------------------------------------
-# Maugis–Dugdale solution (docs/design.md). Parametrised by φ = arcsec m ∈ [0, π/2): m = sec φ,
-# sqrt(m² − 1) = tan φ, so the unbounded m ∈ [1, ∞) becomes a bounded interval and the small
-# differences near m = 1 are evaluated without cancellation.
+# Maugis–Dugdale solution (docs/design.md): the contact kernel's law
+# (:mod:`cellshell.contact.maugis_dugdale`, one MD implementation), vectorised.
 # --------------------------------------------------------------------------------------------
 
-def _tan_minus_x(phi):
-    """tan φ − φ without cancellation at small φ."""
-    phi = np.asarray(phi, dtype=float)
-    p2 = phi * phi
-    series = phi * p2 * (1.0 / 3.0 + p2 * (2.0 / 15.0 + p2 * (17.0 / 315.0 + p2 * (62.0 / 2835.0))))
-    return np.where(phi < 1e-2, series, np.tan(phi) - phi)
-
-
-def _md_brackets(phi):
-    """A = (m² − 2)·arcsec m + sqrt(m² − 1),  B = sqrt(m² − 1)·arcsec m − m + 1 (m = sec φ)."""
-    phi = np.asarray(phi, dtype=float)
-    t = np.tan(phi)
-    A = phi * t * t + _tan_minus_x(phi)                  # = (sec²φ − 2)φ + tan φ
-    c = np.cos(phi)
-    B = (phi * np.sin(phi) - 2.0 * np.sin(0.5 * phi) ** 2) / c   # = φ tan φ − (sec φ − 1)
-    return A, B
-
-
-def _md_a_bar_of_phi(lam, phi):
-    """ā solving the first MD equation for given λ and φ (positive root of a quadratic in ā)."""
-    A, B = _md_brackets(phi)
-    qa = 0.5 * lam * A
-    qb = 4.0 / 3.0 * lam * lam * B
-    return 2.0 / (qb + np.sqrt(qb * qb + 4.0 * qa))
-
-
-def _md_P_bar(lam, a_bar, phi):
-    """P̄ = ā³ − λā²·[sqrt(m² − 1) + m²·arcsec m]."""
-    return a_bar**3 - lam * a_bar**2 * (np.tan(phi) + phi / np.cos(phi) ** 2)
-
-
-def _md_phi_scalar(lam, a_bar):
-    if not (lam > 0.0 and a_bar > 0.0):
-        return np.nan
-
-    def g(phi):
-        A, B = _md_brackets(phi)
-        return 0.5 * lam * a_bar**2 * A + 4.0 / 3.0 * lam * lam * a_bar * B - 1.0
-
-    hi = 0.5 * np.pi * (1.0 - 1e-3)
-    while g(hi) < 0.0:                                   # g increases from −1 to +∞
-        hi = 0.5 * np.pi - 0.01 * (0.5 * np.pi - hi)
-        if 0.5 * np.pi - hi < 1e-300:
-            return np.nan
-    return brentq(g, 0.0, hi, xtol=1e-300, rtol=8 * np.finfo(float).eps, maxiter=500)
+_m_of_abar = np.vectorize(lambda a, lam: md_m_of_abar(a, lam) if (lam > 0 and a > 0) else np.nan,
+                          otypes=[float])
+_branch = np.vectorize(lambda th, lam: md_branch(th, lam)[2:], otypes=[float, float])
 
 
 def md_curve(lam, a_bar):
@@ -446,43 +405,9 @@ def md_curve(lam, a_bar):
     Δ̄ = ā² − (4/3)·λ·ā·sqrt(m² − 1) (approach). ``lam`` > 0, ``a_bar`` > 0; broadcasts.
     """
     lam_b, a_b = np.broadcast_arrays(np.asarray(lam, dtype=float), np.asarray(a_bar, dtype=float))
-    phi = np.vectorize(_md_phi_scalar, otypes=[float])(lam_b, a_b)
-    m = 1.0 / np.cos(phi)
-    P_bar = _md_P_bar(lam_b, a_b, phi)
-    D_bar = a_b**2 - 4.0 / 3.0 * lam_b * a_b * np.tan(phi)
+    m = _m_of_abar(a_b, lam_b)
+    D_bar, P_bar = _branch(np.arccos(1.0 / m), lam_b)
     return m, P_bar, D_bar
-
-
-def _md_P_bar_a0(lam):
-    """lim_{ā→0} P̄ = −(π/2)·λ·c̄² with c̄ = ā·m from λ(π/4)c̄² + (4λ²/3)(π/2 − 1)c̄ = 1."""
-    qa = 0.25 * np.pi * lam
-    qb = 4.0 / 3.0 * lam * lam * (0.5 * np.pi - 1.0)
-    c_bar = 2.0 / (qb + math.sqrt(qb * qb + 4.0 * qa))
-    return -0.5 * np.pi * lam * c_bar * c_bar
-
-
-def _md_pulloff_scalar(lam):
-    if not lam > 0.0:
-        return np.nan
-    half = 0.5 * np.pi
-    # φ grid dense near both ends (pull-off at φ ~ 1/λ for large λ; at ā → 0, φ → π/2, for small λ)
-    phi = np.unique(np.concatenate([
-        np.logspace(-9, 0, 400) * half,
-        half - np.logspace(-12, 0, 400) * half,
-    ]))
-    phi = phi[(phi > 0.0) & (phi < half)]
-    P = _md_P_bar(lam, _md_a_bar_of_phi(lam, phi), phi)
-    P = np.where(np.isfinite(P), P, np.inf)
-    k = int(np.argmin(P))
-    best = float(P[k])
-    lo, hi = phi[max(k - 1, 0)], phi[min(k + 1, phi.size - 1)]
-    if hi > lo:
-        res = minimize_scalar(lambda p: float(_md_P_bar(lam, _md_a_bar_of_phi(lam, p), p)),
-                              bounds=(lo, hi), method="bounded",
-                              options={"xatol": 1e-14 * max(lo, 1e-300) + 1e-16})
-        if res.success and res.fun < best:
-            best = float(res.fun)
-    return min(best, _md_P_bar_a0(lam))
 
 
 def md_pulloff(lam):
@@ -492,7 +417,7 @@ def md_pulloff(lam):
     ā → 0 end of the curve (where the minimum sits for small λ). Limits: −2 (DMT) for λ → 0,
     −1.5 (JKR) for λ → ∞. ``lam`` > 0; broadcasts.
     """
-    return np.vectorize(_md_pulloff_scalar, otypes=[float])(lam)
+    return np.vectorize(lambda l: md_pulloff_bar(l) if l > 0 else np.nan, otypes=[float])(lam)
 
 
 def md_contact(a, R_hat, E_hat, w, h0):

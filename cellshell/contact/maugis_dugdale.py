@@ -121,29 +121,70 @@ def _bisect_branch(lam, dbar_t, th_lo, th_hi):
 
 
 @njit
-def md_branch_min(lam):
-    """Golden-section minimum of Δ̄(θ) over the contact branch: (θ_min, Δ̄_min)."""
+def _golden_branch(lam, lo, hi, comp, n_iter):
+    """Golden-section minimum over θ ∈ [lo, hi] of component ``comp`` of :func:`md_branch`
+    (2: Δ̄, 3: P̄); returns (lo, hi, f_min) of the final bracket."""
     g = 0.5 * (math.sqrt(5.0) - 1.0)
-    lo, hi = 1e-3, _TH_HI
     x1 = hi - g * (hi - lo)
     x2 = lo + g * (hi - lo)
-    f1 = md_branch(x1, lam)[2]
-    f2 = md_branch(x2, lam)[2]
-    for _ in range(_N_GOLDEN):
+    f1 = md_branch(x1, lam)[comp]
+    f2 = md_branch(x2, lam)[comp]
+    for _ in range(n_iter):
+        if hi - lo <= 1e-15 * hi:
+            break
         if f1 < f2:
             hi, x2, f2 = x2, x1, f1
             x1 = hi - g * (hi - lo)
-            f1 = md_branch(x1, lam)[2]
+            f1 = md_branch(x1, lam)[comp]
         else:
             lo, x1, f1 = x1, x2, f2
             x2 = lo + g * (hi - lo)
-            f2 = md_branch(x2, lam)[2]
+            f2 = md_branch(x2, lam)[comp]
+    return lo, hi, min(f1, f2)
+
+
+@njit
+def md_branch_min(lam):
+    """Golden-section minimum of Δ̄(θ) over the contact branch: (θ_min, Δ̄_min)."""
+    lo, hi, _ = _golden_branch(lam, 1e-3, _TH_HI, 2, _N_GOLDEN)
     th = 0.5 * (lo + hi)
     dj = md_junction(lam)[1]
     d = md_branch(th, lam)[2]
     if th > HALF_PI - 1e-6 or d >= dj - 1e-12 * (1.0 + abs(dj)):
         return HALF_PI, dj
     return th, d
+
+
+@njit
+def md_pulloff_bar(lam):
+    """Pull-off load under load control, P̄_min (P̄ = P/(πR̂w), compressive positive): the
+    minimum of MD2's P̄ over the contact branch and its a → 0 end, −(π/2)λc̄0² [-]. Limits −2
+    (DMT, λ → 0) and −1.5 (JKR, λ → ∞). θ is scanned on a grid dense at both ends (the minimum
+    sits at θ ~ 1/λ for large λ and at the a = 0 end for small λ), then refined by golden
+    section between the neighbours of the smallest sample."""
+    c0 = md_junction(lam)[0]
+    best = -0.5 * PI * lam * c0 * c0
+    n = 400
+    th = np.empty(2 * n)
+    for k in range(n):
+        f = 10.0 ** (-9.0 + 9.0 * k / (n - 1))
+        th[k] = f * HALF_PI
+        th[n + k] = HALF_PI - 10.0 ** (-12.0 + 12.0 * k / (n - 1)) * HALF_PI
+    th = np.sort(th)
+    kb = -1
+    pb = math.inf
+    for k in range(th.shape[0]):
+        if not (0.0 < th[k] < HALF_PI):
+            continue
+        pk = md_branch(th[k], lam)[3]
+        if pk < pb:
+            pb = pk
+            kb = k
+    if kb < 0:
+        return best
+    lo = th[kb - 1] if kb > 0 else th[kb]
+    hi = th[kb + 1] if kb + 1 < th.shape[0] and th[kb + 1] < HALF_PI else th[kb]
+    return min(best, pb, _golden_branch(lam, lo, hi, 3, 200)[2])
 
 
 @njit
@@ -402,5 +443,5 @@ __all__ = [
     "ContactLaw", "composite_modulus", "md_solve", "md_solve_bar", "md_branch", "md_junction",
     "md_branch_min", "md_min_delta", "md_pressure", "md_load", "md_scales",
     "STATE_NONE", "STATE_SEPARATED", "STATE_CONTACT", "MODE_FULL", "MODE_GEOMETRIC",
-    "md_solve_geometric", "md_state", "md_m_of_abar",
+    "md_solve_geometric", "md_state", "md_m_of_abar", "md_pulloff_bar",
 ]
