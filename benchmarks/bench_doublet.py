@@ -18,7 +18,7 @@ import time
 import numpy as np
 
 from cellshell.config import load_config
-from cellshell.contact import cell_contact, triangle_curvature
+from cellshell.contact import cell_contact
 from cellshell.experiments.adhere import setup_doublet
 from cellshell.solver.friction import FrictionBuilder
 from cellshell.solver.integrate import Simulation, State
@@ -43,7 +43,7 @@ def main() -> None:
     st = State(x, np.zeros_like(x))
     while st.t < args.settle:
         st = sim.step(st)
-    T = dict.fromkeys(["detection", "curvature", "contact forces", "other forces", "assembly",
+    T = dict.fromkeys(["detection + curvature", "", "contact forces", "other forces", "assembly",
                        "PCG", "update"], 0.0)
     clk = time.perf_counter
     n_pairs = n_active = cg = 0
@@ -56,10 +56,8 @@ def main() -> None:
         a.add(x, F, fb, st.t)
         b.add(x, F, fb, st.t)
         t1 = clk()
-        pairs = contact.detector.pairs(x, contact.faces, contact.face_body)
-        t2 = clk()
-        kappa = triangle_curvature(x, contact.faces, only=pairs)
-        t3 = clk()
+        pairs, kappa = contact.candidates(x)
+        t2 = t3 = clk()
         contact.node_area = np.zeros(len(x))
         contact.node_normal = np.zeros((len(x), 3))
         s = cell_contact(x, contact.faces, contact.face_body, kappa, pairs, contact.E_body,
@@ -88,8 +86,9 @@ def main() -> None:
     print(f"doublet 2×{args.vertices} vertices after {args.settle:g} s: R_c = {np.sqrt(A / np.pi):.2f} µm, "
           f"{n_pairs / n:.0f} candidate / {n_active / n:.0f} active pairs, {cg / n:.1f} CG iterations")
     for k, v in T.items():
-        print(f"  {k:15s} {1e3 * v / n:7.3f} ms")
-    print(f"  {'total':15s} {1e3 * total / n:7.3f} ms per step (target ≤ 4 ms)")
+        if k:
+            print(f"  {k:23s} {1e3 * v / n:7.3f} ms")
+    print(f"  {'total':23s} {1e3 * total / n:7.3f} ms per step (target ≤ 4 ms)")
 
 
 if __name__ == "__main__":

@@ -140,8 +140,11 @@ def find_pairs(x, faces, face_body, margin) -> np.ndarray:
 
 class ContactDetector:
     """Verlet-style candidate list: rebuilds (with margin + skin) only when a node has moved more
-    than skin/2 since the last build, or the node array's shape or the faces changed.
-    margin, skin µm. ``n_builds`` counts rebuilds."""
+    than skin/2 since the last build, the node array's shape or the faces changed, or a call
+    needs a larger margin than the list was built with. margin, skin µm (margin is the floor of
+    the margin a call may ask for). ``n_builds`` counts rebuilds."""
+
+    GROW = 1.25      # a list rebuilt for a larger margin gets this much more, so it is not rebuilt each step
 
     def __init__(self, margin: float, skin: float = 0.1):
         if margin < 0 or skin < 0:
@@ -150,6 +153,7 @@ class ContactDetector:
         self._x_ref = None
         self._faces_ref = None
         self._pairs = np.zeros((0, 2), np.int64)
+        self._built = 0.0
         self.n_builds = 0
 
     def needs_rebuild(self, x, faces) -> bool:
@@ -160,11 +164,16 @@ class ContactDetector:
         disp2 = np.einsum("ij,ij->i", x - self._x_ref, x - self._x_ref).max(initial=0.0)
         return disp2 > (0.5 * self.skin) ** 2
 
-    def pairs(self, x, faces, face_body) -> np.ndarray:
-        """Candidate face pairs (P, 2) int64 within margin (superset)."""
+    def pairs(self, x, faces, face_body, need: float = 0.0) -> np.ndarray:
+        """Candidate face pairs (P, 2) int64 within max(margin, need) µm (superset)."""
         x = np.asarray(x, dtype=np.float64)
-        if self.needs_rebuild(x, faces):
-            self._pairs = find_pairs(x, faces, face_body, self.margin + self.skin)
+        m = max(self.margin, float(need))
+        grow = m > self._built
+        if grow or self.needs_rebuild(x, faces):
+            if grow and self._x_ref is not None:
+                m *= self.GROW
+            self._built = m
+            self._pairs = find_pairs(x, faces, face_body, m + self.skin)
             self._x_ref = x.copy()
             self._faces_ref = np.array(faces, dtype=np.int64, copy=True)
             self.n_builds += 1

@@ -7,7 +7,7 @@ from __future__ import annotations
 import math
 
 from cellshell._numba import njit
-from cellshell.contact.local_law import MODE_LOCAL, RAMP, integrate_local, local_outer_radius
+from cellshell.contact.local_law import MODE_LOCAL, RAMP, WORK, integrate_local, local_outer_radius
 from cellshell.contact.maugis_dugdale import STATE_CONTACT, STATE_NONE, STATE_SEPARATED, md_state
 from cellshell.contact.polygon import outside_disc
 from cellshell.contact.region import integrate_pair
@@ -25,10 +25,11 @@ def law_range(mode, h0):
 
 
 @njit
-def integrate_law(mode, quad, Q, nQ, delta, R, Rs, E, w, h0, T1, T2, res, sign):
+def integrate_law(mode, quad, Q, nQ, delta, R, Rs, E, w, h0, T1, T2, res, sign, wk):
     """Add sign × the law's integrals over the polygon Q[:nQ] (coordinates about the line of
     centres) into res (:mod:`.slots`). δ µm approach, R = R̂ µm (Rs: R̂ of the local law's
-    repulsion, :mod:`.local_law`), E = Ê kPa, w nN/µm, h0 µm (the local law's range h). Returns (state, a, c): state 0 none / 1 separated / 2 contact,
+    repulsion, :mod:`.local_law`), E = Ê kPa, w nN/µm, h0 µm (the local law's range h); wk a
+    work array of length ≥ local_law.WORK. Returns (state, a, c): state 0 none / 1 separated / 2 contact,
     a the Hertz (local: rigid-overlap) radius and c the outer radius of the law, µm."""
     if mode == MODE_LOCAL:
         g_r = RAMP * h0
@@ -37,7 +38,7 @@ def integrate_law(mode, quad, Q, nQ, delta, R, Rs, E, w, h0, T1, T2, res, sign):
         c = local_outer_radius(delta, R, h0, g_r) if w > 0.0 else math.sqrt(2.0 * R * delta)
         if outside_disc(Q, nQ, c):
             return STATE_NONE, 0.0, 0.0
-        integrate_local(Q, nQ, delta, R, Rs, E, w / h0, h0, g_r, T1, T2, res, sign)
+        integrate_local(Q, nQ, delta, R, Rs, E, w / h0, h0, g_r, T1, T2, res, sign, wk)
         a = math.sqrt(2.0 * R * delta) if delta > 0.0 else 0.0
         return (STATE_CONTACT if delta > 0.0 else STATE_SEPARATED), a, c
     st, a, c, _ = md_state(delta, R, E, w, h0, mode)
@@ -47,4 +48,4 @@ def integrate_law(mode, quad, Q, nQ, delta, R, Rs, E, w, h0, T1, T2, res, sign):
     return st, a, c
 
 
-__all__ = ["integrate_law", "law_range"]
+__all__ = ["integrate_law", "law_range", "WORK"]

@@ -50,7 +50,7 @@ import math
 import numpy as np
 
 from cellshell._numba import njit
-from cellshell.contact.polygon import affine_bary, edge_splits
+from cellshell.contact.polygon import affine_bary, edge_frame, edge_splits, subtended_angle
 from cellshell.contact.quadrature import GL8_W, GL8_X
 from cellshell.contact.slots import ABS1, AREA, AREA1, LOAD, P1, STIFF
 
@@ -125,23 +125,28 @@ def local_outer_radius(delta, R, h, g_r):
     return math.sqrt(u) if u > 0.0 else 0.0
 
 
+WORK = 64             # length of the caller-owned work array of integrate_local
+
+
 @njit
-def integrate_local(Q, nQ, delta, R, Rs, E, sig0, h, g_r, T1, T2, res, sign):
+def integrate_local(Q, nQ, delta, R, Rs, E, sig0, h, g_r, T1, T2, res, sign, wk):
     """Integrate the local law about the origin (the line of centres) over the convex CCW
     polygon Q[:nQ] (R = R̂ of the gap, Rs of the repulsion, µm); adds sign × the integrals
     into the slots of res (:mod:`.slots`):
     ∫pλ, ∫|p|λ, ∫_{g<h/2} λ for the triangles T1, T2 (3, 2), ∫p, the contact area, ∫∂p/∂δ.
 
     ∫_Q f dA = Σ_e h_e ∫_e G/r² dl and ∫_Q f y dA = Σ_e ν_e ∫_e G dl (divergence theorem for a
-    radial f), ν_e the outward normal and h_e = y·ν_e of edge e."""
+    radial f), ν_e the outward normal and h_e = y·ν_e of edge e. wk: float64 work array of
+    length ≥ WORK (no allocation in the pair loops)."""
     if nQ < 3:
         return
-    I = np.zeros((4, 3))
-    G = np.empty(4)
-    Gc = np.empty(4)
-    ts = np.empty(10)
+    I = wk[0:12].reshape((4, 3))
+    I[:] = 0.0
+    G = wk[12:16]
+    Gc = wk[16:20]
+    ts = wk[20:30]
     # squared radii where the law changes form: g = −g_r, 0, h/2, h − g_r/2
-    br = np.empty(4)
+    br = wk[30:34]
     br[0] = 2.0 * R * (delta - g_r)
     br[1] = 2.0 * R * delta
     br[2] = 2.0 * R * (delta + (0.5 * h if sig0 > 0.0 else 0.0))
@@ -155,14 +160,9 @@ def integrate_local(Q, nQ, delta, R, Rs, E, sig0, h, g_r, T1, T2, res, sign):
     Sd = _adh_S(-delta, h, g_r)
     _cumulative(u_out, delta, R, c, sig0, h, g_r, d15, sd, Sd, Gc)
     for e in range(nQ):
-        px, py = Q[e, 0], Q[e, 1]
-        dx = Q[(e + 1) % nQ, 0] - px
-        dy = Q[(e + 1) % nQ, 1] - py
-        Le = math.sqrt(dx * dx + dy * dy)
+        px, py, dx, dy, Le, nux, nuy, he = edge_frame(Q, nQ, e)
         if Le <= 0.0:
             continue
-        nux, nuy = dy / Le, -dx / Le
-        he = px * nux + py * nuy
         nt = edge_splits(px, py, dx, dy, br, ts)
         for k in range(nt - 1):
             t0 = ts[k]
@@ -174,11 +174,7 @@ def integrate_local(Q, nQ, delta, R, Rs, E, sig0, h, g_r, T1, T2, res, sign):
             lp = dt * Le
             if um >= u_out:
                 # G constant: h_e∫dl/r² is the subtended angle, ∫ν G dl = ν G·length
-                x0 = px + t0 * dx
-                y0 = py + t0 * dy
-                x1 = px + (t0 + dt) * dx
-                y1 = py + (t0 + dt) * dy
-                dphi = math.atan2(x0 * y1 - y0 * x1, x0 * x1 + y0 * y1)
+                dphi = subtended_angle(px, py, dx, dy, t0, t0 + dt)
                 for f in range(4):
                     I[f, 0] += Gc[f] * dphi
                     I[f, 1] += nux * Gc[f] * lp
@@ -196,8 +192,8 @@ def integrate_local(Q, nQ, delta, R, Rs, E, sig0, h, g_r, T1, T2, res, sign):
                         I[f, 0] += wq * he * G[f] / u
                     I[f, 1] += wq * nux * G[f]
                     I[f, 2] += wq * nuy * G[f]
-    L1 = np.empty((3, 3))
-    L2 = np.empty((3, 3))
+    L1 = wk[34:43].reshape((3, 3))
+    L2 = wk[43:52].reshape((3, 3))
     affine_bary(T1, L1)
     affine_bary(T2, L2)
     for s in range(3):
@@ -226,4 +222,4 @@ def local_load(delta, R, E, w, h, ramp=RAMP):
     return 2.0 * math.pi * (out[0] + out[1])
 
 
-__all__ = ["RAMP", "MODE_LOCAL", "local_traction", "integrate_local", "local_outer_radius", "local_load"]
+__all__ = ["RAMP", "MODE_LOCAL", "WORK", "local_traction", "integrate_local", "local_outer_radius", "local_load"]

@@ -18,7 +18,9 @@ For a candidate pair (α of body A, β of body B), with κ the triangle curvatur
    centres). Both triangles are projected on the plane through x_C normal to n (S6 projection),
    Q = proj α ∩ proj β (convex clipping). Cheap exact rejections come first, in this order:
    facing test, disjoint bounding discs (each triangle lies in the ball about its centroid
-   through its farthest vertex), empty Q, then the MD state, then Q outside the disc r < c.
+   through its farthest vertex), empty Q, for the local law pairs beyond reach
+   (:func:`_beyond_reach`: the flat triangles' separation over Q less their cap heights
+   exceeds the range), then the MD state, then Q outside the disc r < c.
    In a flattened doublet contact ~3/4 of the candidate pairs end at the bounding discs.
 4. p(r) of S1–S3 about x_C is integrated over Q exactly up to 8-point Gauss–Legendre on the
    polygon edges: for a radial p the area integrals ∫_Q p dA and ∫_Q p y dA reduce (divergence
@@ -62,14 +64,14 @@ import numpy as np
 
 from cellshell._numba import njit
 from cellshell.contact.geometry import MAXV, clip_convex_work
-from cellshell.contact.law import integrate_law, law_range
+from cellshell.contact.law import WORK, integrate_law, law_range
 from cellshell.contact.local_law import MODE_LOCAL
 from cellshell.contact.maugis_dugdale import MODE_FULL, MODE_GEOMETRIC, STATE_NONE
-from cellshell.contact.polygon import ccw_copy, frame_into, project
+from cellshell.contact.polygon import affine_bary, ccw_copy, frame_into, project
 from cellshell.contact.region import quadrature_code
 from cellshell.contact.slots import ABS1, ABS2, AREA, AREA1, AREA2, LOAD, N_RES, P1, P2, STIFF
 
-N_SPHERE = 12   # columns of the per-face sphere table, see face_sphere_into
+N_SPHERE = 13   # columns of the per-face sphere table, see face_sphere_into
 @njit
 def friction_blocks(n, area, lam_n, lam_t, kdt, B):
     """B = A^c[λ_n nnᵀ + λ_t(I − nnᵀ)] + kdt·nnᵀ (S25; kdt = dt·∂P/∂δ ≥ 0 of the local law makes
@@ -83,8 +85,10 @@ def friction_blocks(n, area, lam_n, lam_t, kdt, B):
 
 @njit
 def face_sphere_into(x, faces, f, kappa, kappa_min, S):
-    """S[f] = [C (3), R, κ (clamped), n (3), centroid g (3), ρ] for face f (scalar code, no
-    allocation); ρ = largest vertex distance from g, so the triangle lies in the ball (g, ρ)."""
+    """S[f] = [C (3), R, κ (clamped), n (3), centroid g (3), ρ, b] for face f (scalar code, no
+    allocation); ρ = largest vertex distance from g, so the triangle lies in the ball (g, ρ);
+    b = R − √(R² − ρ_cc²) the height of the sphere's cap over the triangle (ρ_cc its
+    circumradius; b = R if R < ρ_cc)."""
     i0, i1, i2 = faces[f, 0], faces[f, 1], faces[f, 2]
     ax, ay, az = x[i1, 0] - x[i0, 0], x[i1, 1] - x[i0, 1], x[i1, 2] - x[i0, 2]
     bx, by, bz = x[i2, 0] - x[i0, 0], x[i2, 1] - x[i0, 1], x[i2, 2] - x[i0, 2]
@@ -102,6 +106,7 @@ def face_sphere_into(x, faces, f, kappa, kappa_min, S):
     R = 1.0 / k
     rho2 = ox * ox + oy * oy + oz * oz
     h = math.sqrt(R * R - rho2) if R * R > rho2 else 0.0
+    S[f, 12] = R - h
     S[f, 0] = x[i0, 0] + ox - h * nx
     S[f, 1] = x[i0, 1] + oy - h * ny
     S[f, 2] = x[i0, 2] + oz - h * nz
@@ -124,6 +129,35 @@ def face_sphere_into(x, faces, f, kappa, kappa_min, S):
     S[f, 11] = math.sqrt(rho2)
 
 
+@njit
+def _beyond_reach(x, ta, tb, CA, n, T1, T2, Q, nQ, L1, L2, caps, rng):
+    """True if the rounded triangles ta, tb cannot be within rng (µm) of each other over Q.
+
+    Over Q (inside both projected triangles) the flat triangles are s(y) = z_β(y) − z_α(y)
+    apart along n (z the heights (x − C_A)·n, linear in y); each rounded triangle reaches at
+    most its cap height b/|n·n_f| beyond its flat one along n (``caps`` = the sum), so the
+    gap is ≥ min_Q s − caps, and s is linear: its minimum is at a vertex of Q. The local law's
+    gap r²/(2R̂) − δ about the line of centres is a good local model of that gap only where
+    the two spheres represent the triangles; two tilted triangles far apart can have deeply
+    intersecting spheres whose paraboloid reads an overlap the triangles do not have."""
+    affine_bary(T1, L1)
+    affine_bary(T2, L2)
+    smin = math.inf
+    for q in range(nQ):
+        yx, yy = Q[q, 0], Q[q, 1]
+        s = 0.0
+        for v in range(3):
+            za = ((x[ta[v], 0] - CA[0]) * n[0] + (x[ta[v], 1] - CA[1]) * n[1]
+                  + (x[ta[v], 2] - CA[2]) * n[2])
+            zb = ((x[tb[v], 0] - CA[0]) * n[0] + (x[tb[v], 1] - CA[1]) * n[1]
+                  + (x[tb[v], 2] - CA[2]) * n[2])
+            s += (L2[v, 0] + L2[v, 1] * yx + L2[v, 2] * yy) * zb
+            s -= (L1[v, 0] + L1[v, 1] * yx + L1[v, 2] * yy) * za
+        if s < smin:
+            smin = s
+    return smin - caps >= rng
+
+
 # ---------------------------------------------------------------- the pair kernel
 @njit
 def _cell_contact_kernel(x, faces, face_body, kappa, pairs, E_body, nu_body, w_mat, h0,
@@ -142,6 +176,7 @@ def _cell_contact_kernel(x, faces, face_body, kappa, pairs, E_body, nu_body, w_m
     C2 = np.empty((3, 2))
     Q = np.empty((MAXV, 2))
     res = np.empty(N_RES)
+    wk = np.empty(WORK)
     B = np.empty((3, 3))
     S = np.empty((faces.shape[0], N_SPHERE))
     done = np.zeros(faces.shape[0], np.bool_)
@@ -151,6 +186,8 @@ def _cell_contact_kernel(x, faces, face_body, kappa, pairs, E_body, nu_body, w_m
     W1 = np.empty((MAXV, 2))
     W2 = np.empty((MAXV, 2))
     mu = np.empty(6)
+    L1 = np.empty((3, 3))
+    L2 = np.empty((3, 3))
     rng = law_range(mode, h0)
     n_active = 0
     for p in range(npairs):
@@ -202,12 +239,17 @@ def _cell_contact_kernel(x, faces, face_body, kappa, pairs, E_body, nu_body, w_m
         nQ = clip_convex_work(C1, 3, C2, 3, Q, W1, W2)
         if nQ < 3:
             continue
+        if mode == MODE_LOCAL and _beyond_reach(x, ta, tb, CA, n, T1, T2, Q, nQ, L1, L2,
+                                                S[fa, 12] / (nx * S[fa, 5] + ny * S[fa, 6] + nz * S[fa, 7])
+                                                - S[fb, 12] / (nx * S[fb, 5] + ny * S[fb, 6] + nz * S[fb, 7]),
+                                                rng):
+            continue
         Rh = 1.0 / (S[fa, 4] + S[fb, 4])
         Eh = 1.0 / ((1.0 - nu_body[A] ** 2) / E_body[A] + (1.0 - nu_body[Bb] ** 2) / E_body[Bb])
         res[:] = 0.0
         Rs = 1.0 / (max(S[fa, 4], kappa_rep) + max(S[fb, 4], kappa_rep))
         st, a, c = integrate_law(mode, quad, Q, nQ, delta, Rh, Rs, Eh, w_mat[A, Bb], h0, T1, T2,
-                                 res, 1.0)
+                                 res, 1.0, wk)
         if st == STATE_NONE:
             continue
         if res[AREA] <= 1e-12 * c * c and res[ABS1] + res[ABS1 + 1] + res[ABS1 + 2] <= 0.0:

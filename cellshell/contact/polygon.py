@@ -115,16 +115,44 @@ def clip_disc(Q, nQ, r, out):
 @njit
 def affine_bary(T, out):
     """λ_s(y) = out[s, 0] + out[s, 1] y_x + out[s, 2] y_y for the 2D triangle T."""
-    l = np.empty(3)
-    bary(T, 0.0, 0.0, l, 0)
-    for s in range(3):
-        out[s, 0] = l[s]
-    bary(T, 1.0, 0.0, l, 0)
-    for s in range(3):
-        out[s, 1] = l[s] - out[s, 0]
-    bary(T, 0.0, 1.0, l, 0)
-    for s in range(3):
-        out[s, 2] = l[s] - out[s, 0]
+    ux, uy = T[1, 0] - T[0, 0], T[1, 1] - T[0, 1]
+    vx, vy = T[2, 0] - T[0, 0], T[2, 1] - T[0, 1]
+    d = ux * vy - uy * vx
+    # λ1 = (w × v)/d, λ2 = (u × w)/d with w = y − T0; λ0 = 1 − λ1 − λ2
+    out[1, 1] = vy / d
+    out[1, 2] = -vx / d
+    out[2, 1] = -uy / d
+    out[2, 2] = ux / d
+    out[1, 0] = -(T[0, 0] * out[1, 1] + T[0, 1] * out[1, 2])
+    out[2, 0] = -(T[0, 0] * out[2, 1] + T[0, 1] * out[2, 2])
+    for j in range(3):
+        out[0, j] = (1.0 if j == 0 else 0.0) - out[1, j] - out[2, j]
+
+
+@njit
+def edge_frame(Q, nQ, e):
+    """Edge e of the CCW polygon Q[:nQ]: (px, py, dx, dy, L, νx, νy, h) with y(t) = p + t·d,
+    L = |d|, ν the outward unit normal and h = y·ν its distance from the origin (L = 0: a
+    degenerate edge, ν and h 0)."""
+    px, py = Q[e, 0], Q[e, 1]
+    dx = Q[(e + 1) % nQ, 0] - px
+    dy = Q[(e + 1) % nQ, 1] - py
+    L = math.sqrt(dx * dx + dy * dy)
+    if L <= 0.0:
+        return px, py, dx, dy, 0.0, 0.0, 0.0, 0.0
+    nux, nuy = dy / L, -dx / L
+    return px, py, dx, dy, L, nux, nuy, px * nux + py * nuy
+
+
+@njit
+def subtended_angle(px, py, dx, dy, t0, t1):
+    """Signed angle at the origin subtended by the piece t ∈ [t0, t1] of y(t) = p + t·d
+    (= h∫dl/r² over the piece)."""
+    x0 = px + t0 * dx
+    y0 = py + t0 * dy
+    x1 = px + t1 * dx
+    y1 = py + t1 * dy
+    return math.atan2(x0 * y1 - y0 * x1, x0 * x1 + y0 * y1)
 
 
 @njit

@@ -13,7 +13,7 @@ import numpy as np
 from cellshell._numba import njit
 from cellshell.contact.geometry import MAXV, fan_triangles
 from cellshell.contact.maugis_dugdale import md_pressure
-from cellshell.contact.polygon import affine_bary, bary, clip_disc, edge_splits
+from cellshell.contact.polygon import affine_bary, bary, clip_disc, edge_frame, edge_splits, subtended_angle
 from cellshell.contact.quadrature import GAUSS7_BARY, GAUSS7_W, GL8_W, GL8_X
 from cellshell.contact.slots import ABS1, AREA, AREA1, LOAD, P1
 
@@ -113,14 +113,9 @@ def _integrate_region(Q, nQ, a, c, R, E, sig0, T1, T2, res, sign):
     rad2[0] = a * a
     rad2[1] = c * c
     for e in range(nQ):
-        px, py = Q[e, 0], Q[e, 1]
-        dx = Q[(e + 1) % nQ, 0] - px
-        dy = Q[(e + 1) % nQ, 1] - py
-        Le = math.sqrt(dx * dx + dy * dy)
+        px, py, dx, dy, Le, nux, nuy, he = edge_frame(Q, nQ, e)
         if Le <= 0.0:
             continue
-        nux, nuy = dy / Le, -dx / Le
-        he = px * nux + py * nuy
         A2 = dx * dx + dy * dy
         B2 = 2.0 * (px * dx + py * dy)
         C2 = px * px + py * py
@@ -135,11 +130,7 @@ def _integrate_region(Q, nQ, a, c, R, E, sig0, T1, T2, res, sign):
             if rm2 >= a * a:
                 # outside the Hertz disc: Φ = K/r² + const, and he∫dl/r² = Δφ (subtended
                 # angle) exactly; G is a polynomial in t of degree ≤ 2 (GL exact)
-                x0 = px + t0 * dx
-                y0 = py + t0 * dy
-                x1 = px + (t0 + dt) * dx
-                y1 = py + (t0 + dt) * dy
-                dphi = math.atan2(x0 * y1 - y0 * x1, x0 * x1 + y0 * y1)
+                dphi = subtended_angle(px, py, dx, dy, t0, t0 + dt)
                 GH, Ga, G1, _, _, _ = _radial_moments_k(a, a, c, R, E, sig0, eps, Ja)
                 lp = dt * Le
                 t1 = t0 + dt

@@ -1,7 +1,7 @@
 """Simulation term for Maugis–Dugdale contact between the cells of a system (S1–S6, S23–S25).
 
 Each step: curvature sphere per triangle, candidate face pairs from the Verlet-style detector
-(margin h0, skin ``contact.skin``), the MD pair forces with contact friction into the
+(margin h0 + overlap, or h + 2·b_max for the local law; skin ``contact.skin``), the MD pair forces with contact friction into the
 friction matrix, and the per-node contact area A_c,i (µm²) and area-weighted contact normal,
 kept on the term for the observers (contact area, contact axis, "nodes with zero contact
 area" of the DPA pull).
@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from cellshell.contact import ContactDetector, cell_contact, triangle_curvature
+from cellshell.contact.geometry import cap_height_max
 
 
 def mean_edge_length(mesh) -> float:
@@ -27,8 +28,10 @@ class CellCellContact:
     lambda_t kPa·s/µm (S25); skin µm; quadrature "exact" | "gauss7" (:mod:`.pairs`); md_mode
     "local" (:mod:`.local_law`, range h = max(h0, h0_edge·ℓ), ℓ the mean edge length, and the
     contact stiffness implicit with step dt_stiff s) or "geometric" | "full" (sphere model,
-    range h0). Candidate pairs are searched within h + ``overlap`` (µm): two overlapping
-    surfaces have interacting triangles up to δ apart.
+    range h0). Candidate pairs are searched within h0 + ``overlap`` (µm) for the sphere model
+    (two overlapping spheres have interacting triangles up to δ apart) and within h + 2·b_max
+    for the local law (b_max the largest cap height of the rounded triangles, re-evaluated at
+    every step).
 
     ``R_max`` (µm) caps each triangle's curvature-sphere radius (the kernels' κ floor is
     1/R_max). Between flattened triangles the sphere–sphere Hertz pressure vanishes like
@@ -38,6 +41,8 @@ class CellCellContact:
     compression ≪ t_c"). The default R_max = R treats a flattened cortex triangle like a patch
     of the undeformed cell.
     """
+
+    GUARD = 0.02    # µm added to the local law's search margin h + 2·b_max (rounding of the boxes)
 
     def __init__(self, cells, E_cc: float, nu_cc: float, w: float, h0: float, lambda_n: float,
                  lambda_t: float, skin: float = 0.1, md_mode: str = "geometric", overlap: float = 0.5,
@@ -59,11 +64,11 @@ class CellCellContact:
         # the range of the law: h0, or for the local law at least h0_edge mean edge lengths
         self.h = max(self.h0, float(h0_edge) * self.edge) if md_mode == "local" else self.h0
         self.dt_stiff = float(dt_stiff) if md_mode == "local" else 0.0
-        # margin h + overlap: the sphere model's discs reach triangles up to its spheres' overlap
-        # apart, and the local law's gap is that of the rounded triangles, whose caps bulge past
-        # the flat ones (h + 0.05 µm missed pairs at the edge of the adhesive zone: a liquid
-        # doublet read R_c 6 % low, docs/validation.md)
-        self.detector = ContactDetector(margin=self.h + overlap, skin=skin)
+        # margin: the sphere model's discs reach triangles up to its spheres' overlap apart
+        # (h0 + overlap); the local law's gap is that of the rounded triangles, whose caps reach
+        # b beyond the flat ones, so it asks for h + 2·b_max (+ GUARD) at every step
+        local = md_mode == "local"
+        self.detector = ContactDetector(margin=self.h + (self.GUARD if local else overlap), skin=skin)
         n = sum(c.n for c in cells)
         self.node_area = np.zeros(n)
         self.node_normal = np.zeros((n, 3))
@@ -79,9 +84,17 @@ class CellCellContact:
                    R_max=R_max, quadrature=contact.quadrature, h0_edge=contact.h0_edge,
                    dt_stiff=dt if contact.implicit else 0.0)
 
-    def add(self, x, F, fb, t) -> None:
+    def candidates(self, x):
+        """(pairs (P, 2), κ (F,) 1/µm): the candidate face pairs and the curvatures they need."""
+        if self.md_mode == "local":
+            kappa = triangle_curvature(x, self.faces)
+            need = self.h + 2.0 * cap_height_max(x, self.faces, kappa, self.kappa_min) + self.GUARD
+            return self.detector.pairs(x, self.faces, self.face_body, need), kappa
         pairs = self.detector.pairs(x, self.faces, self.face_body)
-        kappa = triangle_curvature(x, self.faces, only=pairs)
+        return pairs, triangle_curvature(x, self.faces, only=pairs)
+
+    def add(self, x, F, fb, t) -> None:
+        pairs, kappa = self.candidates(x)
         self.node_area = np.zeros(len(x))
         self.node_normal = np.zeros((len(x), 3))
         self.stats = cell_contact(x, self.faces, self.face_body, kappa, pairs, self.E_body, self.nu_body,

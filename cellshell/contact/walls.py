@@ -30,7 +30,7 @@ import numpy as np
 
 from cellshell._numba import njit
 from cellshell.contact.geometry import MAXV, NGON, clip_convex, ngon
-from cellshell.contact.law import integrate_law, law_range
+from cellshell.contact.law import WORK, integrate_law, law_range
 from cellshell.contact.maugis_dugdale import STATE_NONE
 from cellshell.contact.pairs import N_SPHERE, face_sphere_into, friction_blocks, md_mode_code
 from cellshell.contact.polygon import ccw_copy, frame, project
@@ -71,6 +71,7 @@ def _plane_kernel(x, faces, cand, kappa, face_E, face_nu, p0, nw, t1, t2, w_bg,
     Pp = np.empty((NGON, 2))
     Qp = np.empty((MAXV, 2))
     res = np.empty(N_RES)
+    wk = np.empty(WORK)
     B = np.empty((3, 3))
     mu = np.empty(3)
     S = np.empty((faces.shape[0], N_SPHERE))
@@ -98,7 +99,7 @@ def _plane_kernel(x, faces, cand, kappa, face_E, face_nu, p0, nw, t1, t2, w_bg,
         ccw_copy(T1, C1)
         res[:] = 0.0
         Rs = 1.0 / max(S[f, 4], kappa_rep)
-        st = integrate_law(mode, quad, C1, 3, delta, RA, Rs, Eh, w_bg, h0, T1, T1, res, 1.0)[0]
+        st = integrate_law(mode, quad, C1, 3, delta, RA, Rs, Eh, w_bg, h0, T1, T1, res, 1.0, wk)[0]
         # patch origin offset in the x_C-centred frame
         ou = (p0[0] - xc[0]) * t1[0] + (p0[1] - xc[1]) * t1[1] + (p0[2] - xc[2]) * t1[2]
         ov = (p0[0] - xc[0]) * t2[0] + (p0[1] - xc[1]) * t2[1] + (p0[2] - xc[2]) * t2[2]
@@ -118,9 +119,9 @@ def _plane_kernel(x, faces, cand, kappa, face_E, face_nu, p0, nw, t1, t2, w_bg,
             nq = clip_convex(C1, 3, Pp, npp, Qp)
             if nq < 3:
                 continue
-            integrate_law(mode, quad, Qp, nq, delta, RA, Rs, Eh, pw[k], h0, T1, T1, res, 1.0)
+            integrate_law(mode, quad, Qp, nq, delta, RA, Rs, Eh, pw[k], h0, T1, T1, res, 1.0, wk)
             if st != STATE_NONE:
-                integrate_law(mode, quad, Qp, nq, delta, RA, Rs, Eh, w_bg, h0, T1, T1, res, -1.0)
+                integrate_law(mode, quad, Qp, nq, delta, RA, Rs, Eh, w_bg, h0, T1, T1, res, -1.0, wk)
         area = res[AREA]
         if area <= 1e-12 * RA * h0 and res[ABS1] + res[ABS1 + 1] + res[ABS1 + 2] <= 1e-12 * RA * h0:
             continue                        # nothing within the interaction discs (rounding)
@@ -142,6 +143,7 @@ def _bead_kernel(x, faces, cand, kappa, face_E, face_nu, b, Rb, Eb, nub, w, h0, 
     T1 = np.empty((3, 2))
     C1 = np.empty((3, 2))
     res = np.empty(N_RES)
+    wk = np.empty(WORK)
     B = np.empty((3, 3))
     mu = np.empty(3)
     kb = 1.0 / Rb
@@ -176,7 +178,7 @@ def _bead_kernel(x, faces, cand, kappa, face_E, face_nu, b, Rb, Eb, nub, w, h0, 
         ccw_copy(T1, C1)
         res[:] = 0.0
         Rs = 1.0 / (max(kA, kappa_rep) + kb)
-        st, a, c = integrate_law(mode, quad, C1, 3, delta, Rh, Rs, Eh, w, h0, T1, T1, res, 1.0)
+        st, a, c = integrate_law(mode, quad, C1, 3, delta, Rh, Rs, Eh, w, h0, T1, T1, res, 1.0, wk)
         if st == STATE_NONE:
             continue
         area = res[AREA]

@@ -169,3 +169,81 @@ def test_flat_patch_work_of_separation_is_w(ell):
         W, s_eq = work_of_separation(ell, seed, h=h)
         assert W == pytest.approx(1.0, abs=0.02), (ell, seed, s_eq)
         assert abs(s_eq) < 0.5 * h                  # the sheets barely interpenetrate
+
+
+
+def _term_and_reference(x, cells, cfg, margin):
+    """Forces of the CellCellContact term at x, and of the same law over pairs within margin µm."""
+    from cellshell.contact.term import CellCellContact
+
+    term = CellCellContact.from_config(cells, cfg.contact, cfg.solver.dt)
+    F = np.zeros_like(x)
+    term.add(x, F, None, 0.0)
+    kap = triangle_curvature(x, term.faces)
+    pairs = find_pairs(x, term.faces, term.face_body, margin)
+    Fm, _ = cell_contact_forces(x, term.faces, term.face_body, kap, pairs, term.E_body, term.nu_body,
+                                term.w, term.h, md_mode="local", kappa_min=term.kappa_min,
+                                kappa_rep=term.kappa_rep)
+    return term, kap, F, Fm
+
+
+def test_term_search_reaches_the_caps_of_the_rounded_triangles():
+    """The rounded triangles reach b (their cap height) beyond the flat ones, so the term
+    searches within h + 2·b_max: two coarse cells (R = 20 µm, 642 vertices: b ≈ 0.075 µm)
+    whose spheres are h − 0.07 µm apart (inside the Dugdale zone, which ends at h − g_r/2) get the forces of a search within h + 1 µm, which a
+    search within h + GUARD misses."""
+    from cellshell.config import load_config
+    from cellshell.contact.geometry import cap_height_max
+    from cellshell.model import make_cell
+
+    cfg = load_config("configs/adhere_quick.yaml", ["cell.R=20", "contact.w=0.4"])
+    a, b = make_cell(cfg, 0), make_cell(cfg, 642)
+    R = cfg.cell.R
+    from scipy.spatial.transform import Rotation
+
+    def face_towards(mesh, f, d):          # rotate mesh so that face f's centroid points along d
+        c = mesh.vertices[mesh.faces[f]].mean(0)
+        return Rotation.align_vectors([d], [c])[0].as_matrix()
+
+    # a face centred on the axis on each cell: their vertices sit r²/(2R) behind the caps' tops
+    x = np.vstack([a.ref.vertices @ face_towards(a.ref, 0, [1, 0, 0]).T,
+                   b.ref.vertices @ face_towards(b.ref, 3, [-1, 0, 0]).T])
+    h = _term_and_reference(x, [a, b], cfg, 0.0)[0].h
+    x[642:, 0] += 2 * R + h - 0.07
+    term, kap, F, ref = _term_and_reference(x, [a, b], cfg, h + 1.0)
+    b_max = cap_height_max(x, term.faces, kap, term.kappa_min)
+    assert 2 * b_max > 0.1 and 2 * b_max < 1.0
+    scale = np.abs(ref).max()
+    assert scale > 0
+    np.testing.assert_allclose(F, ref, atol=1e-12 * scale)
+    pairs = find_pairs(x, term.faces, term.face_body, h + term.GUARD)
+    near, _ = cell_contact_forces(x, term.faces, term.face_body, kap, pairs, term.E_body, term.nu_body,
+                                  term.w, h, md_mode="local", kappa_min=term.kappa_min,
+                                  kappa_rep=term.kappa_rep)
+    assert np.abs(near - ref).max() > 1e-3 * scale
+
+
+def test_pairs_beyond_reach_carry_no_force():
+    """Two tilted triangles far apart can have deeply intersecting curvature spheres, whose
+    paraboloid gap reads an overlap the triangles do not have; the kernel drops every pair whose
+    flat separation less the caps exceeds the range. On two rough, flattened cells pressed
+    together the forces are then the same for a search within h + 2·b_max and within 3 µm
+    (before the cut, the 3 µm search changed one node's force by 9.7 nN)."""
+    from cellshell.config import load_config
+    from cellshell.model import make_cell
+
+    cfg = load_config("configs/adhere_quick.yaml", ["contact.w=0.4"])
+    a, b = make_cell(cfg, 0), make_cell(cfg, 642)
+    rng = np.random.default_rng(3)
+    R = cfg.cell.R
+    xs = []
+    for k, c in enumerate((a, b)):
+        v = c.ref.vertices @ random_rotation(7 + k).T
+        v *= (1 + 0.03 * rng.standard_normal(len(v)))[:, None]      # rough surfaces: kinks
+        v[:, 0] *= 0.7                                                 # flattened towards x
+        xs.append(v + np.array([(2 * k - 1) * (0.7 * R - 0.1), 0, 0]))
+    x = np.vstack(xs)
+    term, kap, F, ref = _term_and_reference(x, [a, b], cfg, 3.0)
+    scale = np.abs(ref).max()
+    assert scale > 0.1
+    np.testing.assert_allclose(F, ref, atol=1e-12 * scale)
