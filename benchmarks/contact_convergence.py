@@ -3,7 +3,7 @@
 Cases (each an ``adhere`` run; R_c = √(A_c/π), A_c the contact region of the contact model):
 
 * ``liquid``: two tension-only cells (E_c = 0.01 kPa, so E_c·t_c = 0.75 % of γ = 0.4 nN/µm;
-  K = 100 kPa) with w/γ = 0.25, 1.0, 1.5, against two truncated spheres with the Young–Dupré
+  K = 100 kPa; fluid meshes kept even by ``mesh.tangential_stiffness`` = γ) with w/γ = 0.25, 1.0, 1.5, against two truncated spheres with the Young–Dupré
   angle cos θ = 1 − w/(2γ) and conserved volume (:func:`cellshell.theory.R_c_truncated_spheres`);
 * ``table1``: Table 1 doublets at w = 0.2 and 0.5 nN/µm; the reference is the finest mesh run.
 
@@ -23,7 +23,7 @@ from cellshell.config import load_config
 from cellshell.experiments.adhere import adhere
 from cellshell.theory import R_c_truncated_spheres
 
-LIQUID = ["cell.E_c=0.01", "cell.K=100", "cell.gamma=0.4", "solver.dt=0.5 ms"]
+LIQUID = ["cell.E_c=0.01", "cell.K=100", "cell.gamma=0.4", "solver.dt=0.5 ms", "mesh.tangential_stiffness=0.4"]
 
 
 def run(nv, model, w, extra, max_time, window, rate):

@@ -130,6 +130,9 @@ class MeshParams(_Section):
 
     vertices: VertexCount = _f(2562, "vertices per cell: 642, 2562, 10242 or 40962 (Table S3)")
     rotation_seed: int | None = _f(None, "seed of a random initial rotation (null = none)")
+    tangential_stiffness: Quantity("nN/um", ge=0) = _f(
+        0.0, "2D modulus of springs acting only along the surface: keep the triangles of a fluid "
+             "cortex (E_c*t_c << gamma) even without changing its shape (cellshell/mechanics/tangential.py; 0 = off)")
 
 
 class SolverParams(_Section):

@@ -35,6 +35,7 @@ from cellshell.mechanics.springs import spring_constants, spring_energy_forces
 from cellshell.mechanics.viscosity import cortex_viscosity_blocks, liquid_drag_coefficient
 from cellshell.mesh import Mesh, icosphere, random_rotation
 from cellshell.mechanics.cortex import cortex_forces
+from cellshell.mechanics.tangential import add_tangential_springs
 from cellshell.mesh.geometry import face_normals_areas, mixed_areas, volume, volume_gradient
 
 
@@ -67,7 +68,7 @@ class Cell:
     Topology arrays (faces, edges, hinges) are stored in global node indices.
     """
 
-    def __init__(self, ref: Mesh, material: CellMaterial, offset: int = 0):
+    def __init__(self, ref: Mesh, material: CellMaterial, offset: int = 0, Y_t: float = 0.0):
         self.ref = ref                      # the ideal rest mesh (body frame, centred at 0)
         self.material = m = material
         self.offset = offset
@@ -85,6 +86,8 @@ class Cell:
         self.lambda_l = liquid_drag_coefficient(m.eta_l, m.R)
         self.visc_blocks = cortex_viscosity_blocks(len(self.edges), m.t_c, m.eta_c)
         self.cos0, self.sin0 = np.cos(theta0), np.sin(theta0)
+        # tangential regularisation springs (mesh.tangential_stiffness, 2D modulus Y_t nN/µm)
+        self.k_t = spring_constants(x0, ref.faces, ref.edges, ref.edge_faces, Y_t, 1.0)[1] if Y_t > 0 else None
         self._geom = (None, None, None)
 
     @property
@@ -113,6 +116,9 @@ class Cell:
         cortex_forces(x, self.faces, self.edges, self.d0, self.k_s, self.hinges, self.cos0, self.sin0,
                       self.k_b, m.gamma, self.P0, m.K, self.V_star, self.lambda_l, self.offset,
                       self.offset + self.n, F, fb.diag, A, gV)
+        if self.k_t is not None:
+            add_tangential_springs(x, self.faces, self.edges, self.d0, self.k_t, self.offset,
+                                   self.offset + self.n, F)
         self._geom = (x, A, gV)
         fb.add_pairs(self.edges, self.visc_blocks)
 
@@ -201,4 +207,5 @@ def rest_residual(cell: Cell, x: np.ndarray) -> float:
 
 def make_cell(cfg, offset: int = 0) -> Cell:
     """A cell from a :class:`cellshell.config.Config` (cell, medium, mesh sections)."""
-    return Cell(icosphere(cfg.mesh.vertices, cfg.cell.R), CellMaterial.from_config(cfg), offset=offset)
+    return Cell(icosphere(cfg.mesh.vertices, cfg.cell.R), CellMaterial.from_config(cfg), offset=offset,
+                Y_t=cfg.mesh.tangential_stiffness)

@@ -75,6 +75,7 @@ def test_default_window_does_not_take_a_plateau_of_the_front_for_a_steady_contac
 def _liquid(ratio, g=0.4):
     cfg = load_config("configs/adhere_quick.yaml", [
         "cell.E_c=0.01", "cell.K=100", f"cell.gamma={g}", f"contact.w={ratio * g}", "solver.dt=0.5 ms",
+        f"mesh.tangential_stiffness={g}",
         "adhere.max_time=20", "adhere.window=10", "adhere.steady_rate=5e-4"])
     res = run_experiment("adhere", cfg)
     return res.values["R_c"], float(R_c_truncated_spheres(cfg.cell.R, cfg.contact.w, g))
@@ -89,20 +90,19 @@ def liquid():
 @pytest.mark.slow
 @pytest.mark.parametrize("ratio", [
     pytest.param(0.25, marks=pytest.mark.xfail(strict=True, reason=(
-        "642 vertices: R_c = 3.37 µm against 2.92 (+15 %): the range of one edge (0.9 µm) widens a "
-        "shallow (29°) contact (1.01 of theory at 2562 vertices, before the reach cut); docs/validation.md"))),
-    pytest.param(1.0, marks=pytest.mark.xfail(strict=True, reason=(
-        "642 vertices: R_c = 4.97 µm against 5.50 (−10 %): a 60° front stops on the mesh; the earlier "
-        "0.95–0.975 came from spurious pairs beyond reach; docs/validation.md"))),
+        "642 vertices: R_c = 3.51 µm against 2.92 (+20 %): the range of one edge (0.9 µm) widens a "
+        "shallow (29°) contact; docs/validation.md"))),
+    1.0,
     pytest.param(1.5, marks=pytest.mark.xfail(strict=True, reason=(
-        "642 vertices: R_c = 5.09 µm against 6.60 (−23 %; 5.67 at 13 s, then falling): a 76° front does "
-        "not hold its contact on the mesh; docs/validation.md"))),
+        "642 vertices: R_c = 5.92 µm against 6.60 (−10 %; 6.1 at 11 s, then falling slowly): a 76° front "
+        "stops short on the mesh; docs/validation.md"))),
 ])
 def test_liquid_doublet_reaches_truncated_spheres(liquid, ratio):
-    """Two tension-only cells (E_c·t_c = 0.75 % of γ, bending negligible) adhere to the
-    contact radius of two truncated spheres with the Young–Dupré angle cos θ = 1 − w/(2γ) and
-    conserved volume (:func:`cellshell.theory.R_c_truncated_spheres`), at 642 vertices within
-    TOL_642 (the regularised range biases R_c by O(h/R_c), h one edge: 0.9 µm here). Open at
-    every angle (strict xfails with the measured values)."""
+    """Two tension-only cells (E_c·t_c = 0.75 % of γ, bending negligible; their fluid meshes
+    kept even by tangential springs, ``mesh.tangential_stiffness`` = γ) adhere to the contact
+    radius of two truncated spheres with the Young–Dupré angle cos θ = 1 − w/(2γ) and conserved
+    volume (:func:`cellshell.theory.R_c_truncated_spheres`), at 642 vertices within TOL_642 (the
+    regularised range biases R_c by O(h/R_c), h one edge: 0.9 µm here). Measured at w/γ = 1:
+    R_c = 5.66–5.71 µm from 13 to 20 s, 1.03–1.04 of theory."""
     Rc, ref = liquid[ratio]
     assert Rc == pytest.approx(ref, rel=TOL_642), (Rc, ref)

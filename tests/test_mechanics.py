@@ -128,3 +128,27 @@ def test_fused_cortex_kernel_equals_the_separate_terms(perturbed):
     np.testing.assert_allclose(gV, geometry.volume_gradient(x, m.faces), atol=1e-12)
     np.testing.assert_allclose(fb.diag[:, 0, 0], cell.lambda_l * A, rtol=1e-12)
     assert set(e_sep) == {"springs", "bending", "tension", "pressure"}
+
+
+def test_tangential_springs_move_nodes_along_the_surface_only():
+    """mesh.tangential_stiffness: zero on a uniformly stretched sphere, orthogonal to every
+    vertex normal, and restoring against a slide of the nodes within the surface."""
+    from cellshell.mechanics.tangential import add_tangential_springs
+
+    m = icosphere(642, 6.0)
+    x0 = m.vertices
+    d0, k = spring_constants(x0, m.faces, m.edges, m.edge_faces, 0.4, 1.0)
+    F = np.zeros_like(x0)
+    add_tangential_springs(1.2 * x0, m.faces, m.edges, d0, k, 0, len(x0), F)
+    assert np.abs(F).max() < 1e-12                        # uniform stretch: springs are radial
+    # slide the nodes within the surface (rotate about a tangent-dependent axis, stay on the sphere)
+    rng = np.random.default_rng(0)
+    t = np.cross(x0, rng.standard_normal(x0.shape))
+    t *= 0.1 / np.linalg.norm(t, axis=1, keepdims=True)
+    x = x0 + t
+    x *= 6.0 / np.linalg.norm(x, axis=1, keepdims=True)
+    F = np.zeros_like(x)
+    add_tangential_springs(x, m.faces, m.edges, d0, k, 0, len(x), F)
+    n = geometry.vertex_normals(x, m.faces)
+    assert np.abs(np.einsum("ij,ij->i", F, n)).max() < 1e-12 * np.abs(F).max()
+    assert np.einsum("ij,ij->", F, x - x0) < 0            # pushes the nodes back
