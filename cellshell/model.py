@@ -65,7 +65,8 @@ class CellMaterial:
 class Cell:
     """One cell whose nodes occupy x[offset : offset + n] of a global node array.
 
-    Topology arrays (faces, edges, hinges) are stored in global node indices.
+    Topology arrays (faces, edges, hinges) are stored in global node indices. Y_t (nN/µm): 2D
+    modulus of the tangential mesh springs (:mod:`cellshell.mechanics.tangential`; 0 = none).
     """
 
     def __init__(self, ref: Mesh, material: CellMaterial, offset: int = 0, Y_t: float = 0.0):

@@ -148,6 +148,14 @@ def to_canonical(value: Any, unit: str) -> float:
         raise UnitError(f"{value!r} is {_article(given)} {given}; {_expected(unit)}") from None
 
 
+def finite_canonical(value: Any, unit: str) -> float:
+    """:func:`to_canonical`, rejecting inf and NaN (a physical value is a finite number)."""
+    x = to_canonical(value, unit)
+    if not math.isfinite(x):
+        raise UnitError(f"got {value!r}, which is not a finite number; {_expected(unit)}")
+    return x
+
+
 @dataclass(frozen=True)
 class Unit:
     """Field metadata marker: the canonical unit of a config field (``""`` = dimensionless)."""
@@ -168,7 +176,7 @@ def Quantity(unit: str, *, gt: float | None = None, ge: float | None = None,  # 
         class Cell(BaseModel):
             E_c: Quantity("kPa", gt=0) = 15.0   # accepts 15, "15", "15 kPa", "15000 Pa"
     """
-    meta: list[Any] = [BeforeValidator(lambda v: to_canonical(v, unit))]
+    meta: list[Any] = [BeforeValidator(lambda v: finite_canonical(v, unit))]
     for bound, cls in ((gt, annotated_types.Gt), (ge, annotated_types.Ge),
                        (lt, annotated_types.Lt), (le, annotated_types.Le)):
         if bound is not None:
@@ -197,5 +205,5 @@ def unit_of(annotation: Any, metadata: typing.Iterable[Any] = ()) -> str | None:
     return None
 
 
-__all__ = ["ureg", "CANONICAL", "UnitError", "Unit", "Quantity", "to_canonical", "unit_of",
+__all__ = ["ureg", "CANONICAL", "UnitError", "Unit", "Quantity", "to_canonical", "finite_canonical", "unit_of",
            "pretty_unit", "dimension_name"]

@@ -144,6 +144,9 @@ def test_unit_strings_give_the_same_canonical_dict():
     ({"contact": {"model": "spheres"}}, ["contact.model: got 'spheres'; expected 'local' or 'sphere'"]),
     ({"contact": {"h0": "7 um"}}, ["contact.h0 = 7 µm must be smaller than cell.R = 6 µm"]),
     ({"contact": {"h0_edge": -1}}, ["contact.h0_edge: got -1; expected a dimensionless number >= 0"]),
+    ({"cell": {"E_c": float("inf")}}, ["cell.E_c: got inf, which is not a finite number", "kPa"]),
+    ({"cell": {"gamma": "nan"}}, ["cell.gamma: got 'nan', which is not a finite number", "nN/µm"]),
+    ({"mesh": {"tangential_stiffness": -0.1}}, ["mesh.tangential_stiffness", ">= 0"]),
 ])
 def test_config_errors_are_one_clear_line(data, words):
     with pytest.raises(ConfigError) as err:

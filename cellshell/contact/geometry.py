@@ -132,34 +132,6 @@ def triangle_curvature(x, faces, only=None) -> np.ndarray:
 
 
 @njit
-def cap_height_max(x, faces, kappa, kappa_min):
-    """Largest cap height b (µm) of the faces' curvature spheres over their triangles:
-    b = R − √(R² − ρ²) (ρ circumradius, R = 1/max(κ, kappa_min); b = R if R < ρ). NaN κ skipped.
-    A rounded triangle reaches b beyond its flat one, so two of them interact up to h + 2b."""
-    b = 0.0
-    for f in range(faces.shape[0]):
-        k = kappa[f]
-        if not k == k:
-            continue
-        R = 1.0 / (k if k > kappa_min else kappa_min)
-        i0, i1, i2 = faces[f, 0], faces[f, 1], faces[f, 2]
-        a2 = b2 = c2 = 0.0
-        for d in range(3):
-            a2 += (x[i1, d] - x[i0, d]) ** 2
-            b2 += (x[i2, d] - x[i1, d]) ** 2
-            c2 += (x[i0, d] - x[i2, d]) ** 2
-        # circumradius² = a²b²c² / (16·area²), 16·area² = 2(a²b² + b²c² + c²a²) − a⁴ − b⁴ − c⁴
-        q = 2.0 * (a2 * b2 + b2 * c2 + c2 * a2) - a2 * a2 - b2 * b2 - c2 * c2
-        if q <= 0.0:
-            continue
-        rho2 = a2 * b2 * c2 / q
-        bf = R - math.sqrt(R * R - rho2) if R * R > rho2 else R
-        if bf > b:
-            b = bf
-    return b
-
-
-@njit
 def sphere_center(p0, p1, p2, n, R):
     """Centre of the sphere of radius R through p0, p1, p2 on the −n side (n unit normal)."""
     a = p1 - p0
@@ -275,7 +247,7 @@ def fan_triangles(P, n, out):
 
 
 __all__ = [
-    "triangle_curvature", "cap_height_max", "vertex_normals_max", "sphere_center", "polygon_area", "clip_convex",
+    "triangle_curvature", "vertex_normals_max", "sphere_center", "polygon_area", "clip_convex",
     "clip_convex_work",
     "ngon", "fan_triangles", "MAXV", "NGON",
 ]

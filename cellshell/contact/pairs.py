@@ -130,6 +130,24 @@ def face_sphere_into(x, faces, f, kappa, kappa_min, S):
 
 
 @njit
+def cap_height_max(x, faces, kappa, kappa_min):
+    """Largest cap height b (µm) of the faces' curvature spheres (:func:`face_sphere_into`) over
+    their triangles; faces with NaN κ are skipped. A rounded triangle reaches b beyond its flat
+    one, so two of them interact up to h + 2·b_max apart."""
+    S = np.empty((1, N_SPHERE))
+    one = np.zeros(1)
+    b = 0.0
+    for f in range(faces.shape[0]):
+        if not kappa[f] == kappa[f]:
+            continue
+        one[0] = kappa[f]
+        face_sphere_into(x, faces[f:f + 1], 0, one, kappa_min, S)
+        if S[0, 12] > b:
+            b = S[0, 12]
+    return b
+
+
+@njit
 def _beyond_reach(x, ta, tb, CA, n, T1, T2, Q, nQ, L1, L2, caps, rng):
     """True if the rounded triangles ta, tb cannot be within rng (µm) of each other over Q.
 
@@ -396,4 +414,4 @@ def cell_contact_forces(x, faces, face_body, kappa_face, pairs, E_body, nu_body,
     return F, st
 
 
-__all__ = ["cell_contact", "cell_contact_forces", "ContactStats"]
+__all__ = ["cell_contact", "cell_contact_forces", "ContactStats", "cap_height_max"]

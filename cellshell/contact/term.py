@@ -1,10 +1,10 @@
 """Simulation term for Maugis–Dugdale contact between the cells of a system (S1–S6, S23–S25).
 
 Each step: curvature sphere per triangle, candidate face pairs from the Verlet-style detector
-(margin h0 + overlap, or h + 2·b_max for the local law; skin ``contact.skin``), the MD pair forces with contact friction into the
-friction matrix, and the per-node contact area A_c,i (µm²) and area-weighted contact normal,
-kept on the term for the observers (contact area, contact axis, "nodes with zero contact
-area" of the DPA pull).
+(margin h0 + overlap, or h + 2·b_max for the local law; skin ``contact.skin``), the MD pair
+forces with contact friction into the friction matrix, and the per-node contact area A_c,i
+(µm²) and area-weighted contact normal, kept on the term for the observers (contact area,
+contact axis, "nodes with zero contact area" of the DPA pull).
 """
 
 from __future__ import annotations
@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from cellshell.contact import ContactDetector, cell_contact, triangle_curvature
-from cellshell.contact.geometry import cap_height_max
+from cellshell.contact.pairs import cap_height_max
 
 
 def mean_edge_length(mesh) -> float:

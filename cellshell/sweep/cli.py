@@ -7,6 +7,8 @@ and exits with code 2. ``cellshell sweep`` exits 0 when every selected point has
 
 from __future__ import annotations
 
+import math
+
 import sys
 from pathlib import Path
 from typing import Annotated, NoReturn
@@ -112,6 +114,8 @@ def register(app: typer.Typer) -> None:
                 raise SweepError(f"--backend {backend!r}: expected local, dask or serial")
             if scheduler and backend != "dask":
                 raise SweepError("--scheduler needs --backend dask")
+            if point_timeout is not None and not (math.isfinite(point_timeout) and point_timeout > 0):
+                raise SweepError(f"--point-timeout {point_timeout:g}: expected a wall time > 0 in s")
             sw = load_sweep(config)
             return run_sweep(sw, out or Path("results") / config.stem, experiment=experiment,
                              overrides=list(set_ or []), jobs=jobs, backend=backend, scheduler=scheduler,

@@ -152,12 +152,12 @@ def set_dotted(d: dict[str, Any], key: str, value: Any) -> None:
 
 
 def to_canonical(value: Any, unit: str | None, what: str = "value") -> float:
-    """A number, or a unit string such as ``"250 Pa"``, in ``unit`` (canonical) as a float
-    (:func:`cellshell.units.to_canonical`; :class:`SweepError` naming ``what`` on failure)."""
+    """A finite number, or a unit string such as ``"250 Pa"``, in ``unit`` (canonical) as a float
+    (:func:`cellshell.units.finite_canonical`; :class:`SweepError` naming ``what`` on failure)."""
     if isinstance(value, (np.integer, np.floating)):
         value = float(value)
     try:
-        from cellshell.units import UnitError, to_canonical as _to
+        from cellshell.units import UnitError, finite_canonical as _to
     except ImportError:  # pragma: no cover - units module is part of the package
         return _fallback_to_canonical(value, unit, what)
     try:

@@ -193,7 +193,7 @@ def test_term_search_reaches_the_caps_of_the_rounded_triangles():
     whose spheres are h − 0.07 µm apart (inside the Dugdale zone, which ends at h − g_r/2) get the forces of a search within h + 1 µm, which a
     search within h + GUARD misses."""
     from cellshell.config import load_config
-    from cellshell.contact.geometry import cap_height_max
+    from cellshell.contact.pairs import cap_height_max
     from cellshell.model import make_cell
 
     cfg = load_config("configs/adhere_quick.yaml", ["cell.R=20", "contact.w=0.4"])

@@ -110,6 +110,7 @@ def test_errors_exit_2_with_one_line(tmp_path, app, registry):
     (tmp_path / "sweep.yaml").write_text(SWEEP)
     out = tmp_path / "o"
     (tmp_path / "empty").mkdir()
+    (tmp_path / "inf_axis.yaml").write_text(SWEEP.replace("stop: 35", "stop: .inf"))
     invoke(app, "sweep", "toy_ma", tmp_path / "sweep.yaml", "--out", out, "--backend", "serial",
            "--no-progress", "--shard", "1/50")
     cases = [
@@ -120,6 +121,10 @@ def test_errors_exit_2_with_one_line(tmp_path, app, registry):
         (["sweep", "toy_ma", tmp_path / "nope.yaml"], "not found"),
         (["sweep", "nope", tmp_path / "sweep.yaml"], "not 'nope'"),
         (["sweep", "toy_ma", tmp_path / "sweep.yaml", "-s", "cell.E_c=-3"], "E_c"),
+        (["sweep", "toy_ma", tmp_path / "sweep.yaml", "-s", "cell.E_c=inf"], "not a finite number"),
+        (["sweep", "toy_ma", tmp_path / "sweep.yaml", "--point-timeout", "-1"], "--point-timeout"),
+        (["sweep", "toy_ma", tmp_path / "sweep.yaml", "--point-timeout", "nan"], "--point-timeout"),
+        (["sweep", "toy_ma", tmp_path / "inf_axis.yaml"], "not a finite number"),
         (["dpa", "--from-surface", tmp_path / "none.parquet"], "samples file not found"),
     ]
     for args, text in cases:
