@@ -103,6 +103,6 @@ def test_liquid_doublet_reaches_truncated_spheres(liquid, ratio):
     radius of two truncated spheres with the Young–Dupré angle cos θ = 1 − w/(2γ) and conserved
     volume (:func:`cellshell.theory.R_c_truncated_spheres`), at 642 vertices within TOL_642 (the
     regularised range biases R_c by O(h/R_c), h one edge: 0.9 µm here). Measured at w/γ = 1:
-    R_c = 5.66–5.71 µm from 13 to 20 s, 1.03–1.04 of theory."""
+    R_c = 5.64–5.71 µm from 13 to 21 s, 1.03–1.04 of theory."""
     Rc, ref = liquid[ratio]
     assert Rc == pytest.approx(ref, rel=TOL_642), (Rc, ref)
