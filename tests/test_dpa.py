@@ -3,9 +3,9 @@
 Table S2 doublets (R = 10 µm, E_c = E_cc = 30 kPa, w = 0.25 nN/µm) at 642 vertices with the
 default local contact law (range h = one edge, 1.5 µm here: docs/validation.md, Contact) and
 the CG tolerance of the config, 0.05 pN (see cellshell/solver/pcg.py for why not 5 pN).
-Measured at 642 vertices with the detection margin h + 0.05 µm, which missed pairs at the edge
-of the adhesive zone (docs/validation.md; the default is h + 0.5 µm), so the values read
-somewhat low (they illustrate what the tests bound; the bounds are theory's):
+Measured at 642 vertices before the kernel dropped pairs beyond reach (docs/validation.md,
+"Pairs beyond reach"), so the values are to be re-measured (they illustrate what the tests
+bound; the bounds are theory's):
 
 =====================================  =====  ======  ======  ==========
 case                                   κ      R_c0    F̄_s     rate nN/s

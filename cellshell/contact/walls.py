@@ -31,6 +31,7 @@ import numpy as np
 from cellshell._numba import njit
 from cellshell.contact.geometry import MAXV, NGON, clip_convex, ngon
 from cellshell.contact.law import WORK, integrate_law, law_range
+from cellshell.contact.local_law import MODE_LOCAL
 from cellshell.contact.maugis_dugdale import STATE_NONE
 from cellshell.contact.pairs import N_SPHERE, face_sphere_into, friction_blocks, md_mode_code
 from cellshell.contact.polygon import ccw_copy, frame, project
@@ -92,6 +93,16 @@ def _plane_kernel(x, faces, cand, kappa, face_E, face_nu, p0, nw, t1, t2, w_bg,
         delta = RA - dist
         if delta <= -rng:                   # beyond the law's fixed range
             continue
+        if mode == MODE_LOCAL:
+            # beyond reach (as pairs._beyond_reach): the lowest vertex height above the plane
+            # less the cap height along nw bounds the rounded triangle's gap from below
+            hmin = math.inf
+            for s in range(3):
+                v = tri[s]
+                hv = (x[v, 0] - p0[0]) * nw[0] + (x[v, 1] - p0[1]) * nw[1] + (x[v, 2] - p0[2]) * nw[2]
+                hmin = min(hmin, hv)
+            if hmin + S[f, 12] / (S[f, 5] * nw[0] + S[f, 6] * nw[1] + S[f, 7] * nw[2]) >= rng:
+                continue
         CA = S[f, :3]
         Eh = face_E[f] / (1.0 - face_nu[f] ** 2)
         xc = CA - dist * nw

@@ -192,3 +192,23 @@ def test_local_law_on_an_adhesive_plane_and_patch(delta):
     Bead(len(x), R, w=w, h0=h, md_mode="local").add_contact(xb, faces, kap, E, nu, F=F)
     assert F[:-1, 2].sum() == pytest.approx(local_load(delta, R / 2, Eh, w, h), rel=1e-8)
     np.testing.assert_allclose(F.sum(0), 0.0, atol=1e-12 * np.abs(F).sum())
+
+
+def test_local_law_plane_ignores_a_tilted_flat_triangle_beyond_reach():
+    """A flat triangle (κ floored at 1e-3/µm, R = 1000 µm) tilted by 0.5 rad, 2 µm above an
+    adhesive plane: its sphere dips ~120 µm below the plane, and the second-order gap about the
+    sphere's foot, r²/(2R) − δ at r = R·sin 0.5, is ≈ Rφ⁴/8 ≈ 8 µm short, so it reads an
+    overlap. The triangle is ≥ 2 µm above the plane, beyond h = 0.05 µm, so it must feel
+    nothing; the same triangle lowered to 10 nm must adhere."""
+    c, s = math.cos(0.5), math.sin(0.5)
+    tri = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
+    rot = np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
+    faces = np.array([[0, 2, 1]])                          # outward normal towards −z (facing the plane)
+    plane = Plane([0, 0, 0], [0, 0, 1], w_background=0.3, h0=0.05, md_mode="local")
+    for z0, touches in ((2.0, False), (0.01, True)):
+        x = tri @ rot.T
+        x[:, 2] += z0 - x[:, 2].min()
+        F = np.zeros_like(x)
+        out = plane.add_contact(x, faces, np.full(1, -1.0), 1.0, 0.3, F=F)
+        assert (np.abs(F).max() > 0) == touches, (z0, F)
+        assert bool(out[0, 0]) == touches
