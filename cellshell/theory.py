@@ -29,7 +29,7 @@ __all__ = [
     "F_s_bwdg", "F_s_jkr", "F_s_dmt", "F_s_shell", "F_s_norm", "kappa",
     "R_c_dmt", "R_c_jkr", "F_bwdg", "psi_prime_bwdg", "psi_prime_bwdg_rest",
     "psi_prime_bwdg_pulloff", "F_s_bwdg_apex",
-    "P_c_laplace", "R_c_liquid_drop", "P_c_liquid_drop", "R_c_truncated_spheres",
+    "P_c_laplace", "R_c_liquid_drop", "P_c_liquid_drop", "R_c_truncated_spheres", "dugdale_line_tension",
     "tabor_mu", "z0_from_h0", "maugis_lambda", "md_scales",
     "md_curve", "md_pulloff", "md_contact", "md_force", "md_pulloff_force",
     "hertz_force", "hertz_integral", "dugdale_integral",
@@ -315,10 +315,8 @@ def P_c_liquid_drop(gamma, R, R_p):
     return P_c_laplace(gamma, R_p, R_c_liquid_drop(R, R_p))
 
 
-def _R_c_truncated_scalar(R, w, gamma):
-    if not (R > 0.0 and gamma > 0.0) or not 0.0 <= w <= 4.0 * gamma:
-        return np.nan
-    ct = 1.0 - w / (2.0 * gamma)
+def _truncated_R_c(R, ct):
+    """Contact radius of a sphere truncated at angle θ (cos θ = ct) with the volume 4/3πR³."""
     if ct >= 1.0:
         return 0.0
     V = 4.0 / 3.0 * math.pi * R**3
@@ -331,8 +329,45 @@ def _R_c_truncated_scalar(R, w, gamma):
     return rho * math.sqrt(1.0 - ct * ct)
 
 
-def R_c_truncated_spheres(R, w, gamma):
-    """Contact radius [µm] of an adhered doublet of two liquid cells (the liquid / BWdG limit).
+def dugdale_line_tension(w, gamma, h):
+    """Line tension τ [nN] of one tensed cell's Dugdale zone at the Young–Dupré angle (≤ 0).
+
+    Inner (2D) solution at the contact line of a liquid doublet: inside the zone (gap 0 < g < h)
+    the stress σ0 = w/h bends the free surface (tension γ) into a circular arc of radius
+    γ/σ0 = γh/w, which turns it from the contact plane to exactly θ_Y (cos θ_Y = 1 − w/(2γ))
+    where its gap reaches h. Its energy in excess of the sharp corner at the apparent contact
+    line (where the free surface, continued, meets the plane) is, per cell and unit length,
+    τ = γh·[θ − sin θ·(2 − cos θ)]/(4(1 − cos θ)) ≈ −γhθ/6 for small θ. NaN outside
+    0 < w ≤ 4γ.
+    """
+    def one(w, gamma, h):
+        if not (gamma > 0.0 and h >= 0.0 and 0.0 < w <= 4.0 * gamma):
+            return np.nan
+        c = 1.0 - w / (2.0 * gamma)
+        th = math.acos(c)
+        return gamma * h * (th - math.sin(th) * (2.0 - c)) / (4.0 * (1.0 - c))
+    return np.vectorize(one, otypes=[float])(w, gamma, h)
+
+
+def _R_c_truncated_scalar(R, w, gamma, h):
+    if not (R > 0.0 and gamma > 0.0 and h >= 0.0) or not 0.0 <= w <= 4.0 * gamma:
+        return np.nan
+    ct_Y = 1.0 - w / (2.0 * gamma)
+    if h == 0.0 or w == 0.0:
+        return _truncated_R_c(R, ct_Y)
+    tau = float(dugdale_line_tension(w, gamma, h))            # per cell, < 0
+
+    def balance(ct):                                          # 2γ cos θ = 2γ − w + 2τ/R_c
+        return ct - ct_Y - tau / (gamma * _truncated_R_c(R, ct))
+
+    lo = max(ct_Y - 1.0, -1.0 + 1e-12)
+    if balance(lo) > 0.0:
+        return np.nan
+    return _truncated_R_c(R, brentq(balance, lo, ct_Y, xtol=1e-13))
+
+
+def R_c_truncated_spheres(R, w, gamma, h=0.0):
+    """Apparent contact radius [µm] of an adhered doublet of two liquid cells (liquid / BWdG limit).
 
     Each cell of rest radius R (volume 4/3πR³, conserved) with surface tension γ [nN/µm]
     becomes a sphere of radius ρ truncated by the contact plane; the Young–Dupré balance at the
@@ -340,8 +375,13 @@ def R_c_truncated_spheres(R, w, gamma):
     [nN/µm]), fixes the angle θ between free surface and contact plane, cos θ = 1 − w/(2γ).
     Then R_c = ρ·sin θ with ρ from the volume of the truncated sphere. NaN outside
     0 ≤ w ≤ 4γ. Broadcasts.
+
+    A finite adhesive range h [µm] (Dugdale zone) gives each cell's contact line the negative
+    line tension τ of :func:`dugdale_line_tension`; the modified Young balance
+    2γ cos θ = 2γ − w + 2τ/R_c then widens the contact by O(h/R_c) (first order in h/R_c,
+    τ taken at θ_Y). h = 0 is the sharp Young–Dupré limit.
     """
-    return np.vectorize(_R_c_truncated_scalar, otypes=[float])(R, w, gamma)
+    return np.vectorize(_R_c_truncated_scalar, otypes=[float])(R, w, gamma, h)
 
 
 # --------------------------------------------------------------------------------------------

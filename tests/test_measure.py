@@ -145,3 +145,27 @@ def test_contact_radius_and_helpers():
     assert idx.size == 200
     z = x[:, 2]
     assert z[idx].min() >= np.sort(z)[-200] - 1e-12
+
+
+@pytest.mark.parametrize("theta_deg", [20.0, 60.0, 80.0])
+def test_apparent_contact_of_truncated_spheres(theta_deg):
+    """Two spheres ρ = 7 µm whose centres are d = ρ·cos θ from a common plane, their nodes past
+    the plane flattened onto it (the contact), rotated and shifted: the free-surface fit gives
+    back R_c = ρ·sin θ and θ, whatever the band once it clears the flattened zone."""
+    rho, th = 7.0, math.radians(theta_deg)
+    d = rho * math.cos(th)
+    u = fibonacci_sphere(3000) * rho
+    x_A = u + [0.0, 0.0, -d]
+    x_B = u + [0.0, 0.0, d]
+    x_A[:, 2] = np.minimum(x_A[:, 2], 0.0)
+    x_B[:, 2] = np.maximum(x_B[:, 2], 0.0)
+    x_A[x_A[:, 2] == 0.0, 2] -= 0.01                 # a 20 nm gap between the contact faces
+    x_B[x_B[:, 2] == 0.0, 2] += 0.01
+    Q, shift = rotation(3), np.array([1.0, -2.0, 0.5])
+    for band in (0.05, 0.5):
+        r = ms.apparent_contact(x_A @ Q.T + shift, x_B @ Q.T + shift, band)
+        assert r["R_c"] == pytest.approx(rho * math.sin(th), rel=1e-9)
+        assert r["theta"] == pytest.approx(th, rel=1e-9)
+        assert r["rho_A"] == pytest.approx(rho, rel=1e-12) and r["d"] == pytest.approx(d, abs=1e-9)
+    with pytest.raises(ValueError, match="free nodes"):
+        ms.apparent_contact(x_A, x_B, 2 * rho)

@@ -352,3 +352,73 @@ def test_truncated_sphere_doublet_limits():
         V = 4 / 3 * np.pi * rho ** 3 - np.pi * hcap ** 2 * (3 * rho - hcap) / 3
         assert V == pytest.approx(4 / 3 * np.pi * R ** 3, rel=1e-10)
     assert np.isnan(R_c_truncated_spheres(R, 5 * g, g))
+
+
+@pytest.mark.parametrize("ratio", [0.25, 1.0, 1.5])
+def test_dugdale_line_tension_against_a_minimised_profile(ratio):
+    """τ of one cell's Dugdale zone: Newton-minimise the energy of a discretised 2D profile z(x)
+    (tension γ, potential φ(2z)/2 per length with the Dugdale φ(g) = −w(1 − g/h) on
+    0 ≤ g ≤ h and a stiff repulsion below 0) between fixed ends, and subtract the sharp corner
+    at its best position between the same ends: the excess is the closed form to 1 %."""
+    from scipy.linalg import solveh_banded
+
+    from cellshell.theory import dugdale_line_tension
+
+    g, h, K = 1.0, 1.0, 1e3
+    w = ratio * g
+    th = np.arccos(1 - w / (2 * g))
+    L1, L2 = 3.0 * h, 4.0 * h
+    Z = (L2 - (g * h / w) * np.tan(th / 2)) * np.tan(th)        # end height on the outer line
+    x = np.linspace(-L1, L2, 801)
+    dx, n = x[1] - x[0], x.size
+
+    def parts(z):
+        dz = np.diff(z)
+        s = np.sqrt(dx * dx + dz * dz)
+        gm = z[:-1] + z[1:]                                      # the gap 2z at midpoints
+        phi = np.where(gm < 0, -w + w / h * gm + 0.5 * K * gm * gm, np.where(gm < h, -w * (1 - gm / h), 0.0))
+        dphi = np.where(gm < 0, w / h + K * gm, np.where(gm < h, w / h, 0.0))
+        return dz, s, phi, dphi, np.where(gm < 0, K, 0.0)
+
+    def energy(z):
+        _, s, phi, _, _ = parts(z)
+        return g * s.sum() + 0.5 * dx * phi.sum()
+
+    z = np.clip(x * np.tan(th), 0.0, None)
+    z[-1] = Z
+    for _ in range(200):                                         # Newton, tridiagonal Hessian
+        dz, s, phi, dphi, d2 = parts(z)
+        G = np.zeros(n)
+        G[1:] += g * dz / s + 0.5 * dx * dphi
+        G[:-1] += -g * dz / s + 0.5 * dx * dphi
+        if np.abs(G[1:-1]).max() < 1e-11:
+            break
+        a, b = g * dx * dx / s**3, 0.5 * dx * d2
+        diag = np.zeros(n)
+        diag[1:] += a + b
+        diag[:-1] += a + b
+        ab = np.zeros((2, n - 2))
+        ab[1], ab[0, 1:] = diag[1:-1], (b - a)[1:-1]
+        step, t, E0 = -solveh_banded(ab, G[1:-1]), 1.0, energy(z)
+        while t > 1e-8:
+            zn = z.copy()
+            zn[1:-1] += t * step
+            if energy(zn) < E0:
+                break
+            t *= 0.5
+        z = zn
+    xa = np.linspace(-L1, L2, 400001)
+    E_out = ((g - w / 2) * (xa + L1) + g * np.hypot(L2 - xa, Z)).min()
+    assert energy(z) - E_out == pytest.approx(float(dugdale_line_tension(w, g, h)), rel=0.01)
+    assert float(dugdale_line_tension(w, g, 0.3 * h)) == pytest.approx(0.3 * float(dugdale_line_tension(w, g, h)))
+
+
+def test_truncated_spheres_with_a_range_widen_the_contact_at_first_order():
+    """R_c(h) → the sharp Young–Dupré value as h → 0, linearly (first order in h/R_c), widened."""
+    from cellshell.theory import R_c_truncated_spheres
+
+    R, g = 6.0, 0.4
+    for w in (0.1, 0.4, 0.6):
+        r0 = float(R_c_truncated_spheres(R, w, g))
+        d1, d2 = (float(R_c_truncated_spheres(R, w, g, h)) - r0 for h in (0.01, 0.02))
+        assert d1 > 0 and d2 / d1 == pytest.approx(2.0, rel=0.01)

@@ -8,7 +8,10 @@ areas) is sampled; the contact is steady once t ≥ ``adhere.min_time`` and the 
 over the last ``adhere.window`` seconds, |ΔA_c|/(A_c·Δt), is below ``adhere.steady_rate`` (1/s).
 A doublet that has not settled by ``adhere.max_time`` ends ``not_reached``; one that never
 touches has A_c = 0 and ends ``not_reached`` too. Reported: A_c (µm²), R_c = √(A_c/π) (µm),
-both cells' areas, steps, wall time. The contact region is that of the contact model
+both cells' areas, steps, wall time, and the apparent contact of the free surfaces: R_c_app (µm)
+and the contact angle theta_app (degrees), where spheres fitted to each cell's nodes further
+than 2h from the contact plane cut it (:func:`cellshell.experiments.measure.apparent_contact`;
+the truncated-sphere limit describes these). The contact region is that of the contact model
 (``contact.model``): for the local law the region where the gap is below h/2
 (:mod:`cellshell.contact.local_law`). How R_c compares with the liquid (Young–Dupré) limit and
 converges with the mesh, and why the sphere model's front stops on mesh rings, is in
@@ -25,12 +28,13 @@ import pandas as pd
 
 from cellshell.contact.term import CellCellContact
 from cellshell.experiments.base import ExperimentResult, Status
+from cellshell.experiments.measure import apparent_contact
 from cellshell.experiments.protocol import run_protocol
 from cellshell.model import make_cell
 from cellshell.solver.integrate import Simulation, State
 
-UNITS = {"A_c": "um^2", "A_c_A": "um^2", "A_c_B": "um^2", "R_c": "um", "steps": "1", "wall_s": "s",
-         "sim_time": "s", "t": "s"}
+UNITS = {"A_c": "um^2", "A_c_A": "um^2", "A_c_B": "um^2", "R_c": "um", "R_c_app": "um", "theta_app": "deg",
+         "steps": "1", "wall_s": "s", "sim_time": "s", "t": "s"}
 SAMPLE_EVERY = 0.1   # s
 
 
@@ -108,6 +112,13 @@ def run(cfg, out: Path | None = None, vtk: bool = False) -> ExperimentResult:
     if status == Status.ok and A <= 0:
         status, message = Status.not_reached, "the cells never touched"
     values = {"A_c": A, "A_c_A": A_a, "A_c_B": A_b, "R_c": float(np.sqrt(A / np.pi)),
+              "R_c_app": float("nan"), "theta_app": float("nan"),
               "steps": end.state.step, "sim_time": end.state.t, "wall_s": end.wall_s}
+    if A > 0 and np.all(np.isfinite(end.state.x)):
+        try:
+            app = apparent_contact(end.state.x[:a.n], end.state.x[a.n:], 2.0 * contact.h)
+            values["R_c_app"], values["theta_app"] = app["R_c"], float(np.degrees(app["theta"]))
+        except ValueError:                  # too few free nodes to fit: left NaN
+            pass
     history = pd.DataFrame(steady.rows, columns=["t", "A_c_A", "A_c_B"])
     return ExperimentResult(status, values, tables={"history": history}, units=UNITS, message=message)

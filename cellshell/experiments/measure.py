@@ -10,7 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["contact_axis", "apex_radius", "contact_radius", "centroid", "pull_direction", "top_nodes"]
+__all__ = ["contact_axis", "apex_radius", "contact_radius", "fit_sphere", "apparent_contact", "centroid",
+           "pull_direction", "top_nodes"]
 
 
 def _points(x, name="x"):
@@ -97,6 +98,52 @@ def apex_radius(x, x_cc, n_cc, bins=25):
 def contact_radius(area_total):
     """Contact radius R_c = sqrt(A_c/π) [µm] from the total contact area A_c [µm²] (DPA, B)."""
     return np.sqrt(np.asarray(area_total, dtype=float) / np.pi)
+
+
+def fit_sphere(x):
+    """Least-squares sphere through points ``x`` (N ≥ 4, 3) [µm]: returns (centre (3,), radius).
+
+    The algebraic fit |x|² = 2c·x + k (linear in c and k = ρ² − |c|²); exact on a sphere, and
+    unbiased enough for caps that span more than a hemisphere's worth of angle.
+    """
+    x = _points(x)
+    if x.shape[0] < 4:
+        raise ValueError("a sphere fit needs at least 4 points")
+    A = np.hstack([2.0 * x, np.ones((x.shape[0], 1))])
+    p = np.linalg.lstsq(A, (x * x).sum(axis=1), rcond=None)[0]
+    c = p[:3]
+    return c, float(np.sqrt(p[3] + c @ c))
+
+
+def apparent_contact(x_A, x_B, band, iterations=3):
+    """Apparent contact of a symmetric doublet from its free surfaces: a dict with the contact
+    radius ``R_c`` [µm], the angle ``theta`` [rad] between free surface and contact plane, the
+    fitted radii ``rho_A``, ``rho_B`` [µm] and centre half-distance ``d`` [µm].
+
+    What a microscopist measures on a doublet, and what the truncated-sphere (Young–Dupré)
+    limit describes: each cell's free surface is fitted by a sphere (:func:`fit_sphere`) over
+    the nodes further than ``band`` [µm] from the contact plane, the plane is the bisector of
+    the two fitted centres (first estimate: of the centroids), and the spheres cut it in a
+    circle of radius R_c = √(ρ² − d²), cos θ = d/ρ (ρ the mean fitted radius). The band keeps
+    the nodes of the adhesive zone and of the flattened contact out of the fit.
+    """
+    x_A, x_B = _points(x_A, "x_A"), _points(x_B, "x_B")
+    c_A, c_B = centroid(x_A), centroid(x_B)
+    for _ in range(max(1, int(iterations))):
+        d_vec = c_B - c_A
+        d2 = np.linalg.norm(d_vec)
+        if not d2 > 0.0:
+            raise ValueError("cells share a centre; contact plane undefined")
+        n, mid = d_vec / d2, 0.5 * (c_A + c_B)
+        free_A, free_B = (mid - x_A) @ n > band, (x_B - mid) @ n > band
+        if free_A.sum() < 4 or free_B.sum() < 4:
+            raise ValueError(f"fewer than 4 free nodes beyond band = {band:g} µm")
+        (c_A, rho_A), (c_B, rho_B) = fit_sphere(x_A[free_A]), fit_sphere(x_B[free_B])
+    d = 0.5 * float(np.linalg.norm(c_B - c_A))
+    rho = 0.5 * (rho_A + rho_B)
+    ct = min(d / rho, 1.0)
+    return {"R_c": float(np.sqrt(max(rho * rho - d * d, 0.0))), "theta": float(np.arccos(ct)),
+            "rho_A": rho_A, "rho_B": rho_B, "d": d}
 
 
 def centroid(x, weights=None):
