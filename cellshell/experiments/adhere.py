@@ -8,12 +8,12 @@ areas) is sampled; the contact is steady once t ≥ ``adhere.min_time`` and the 
 over the last ``adhere.window`` seconds, |ΔA_c|/(A_c·Δt), is below ``adhere.steady_rate`` (1/s).
 A doublet that has not settled by ``adhere.max_time`` ends ``not_reached``; one that never
 touches has A_c = 0 and ends ``not_reached`` too. Reported: A_c (µm²), R_c = √(A_c/π) (µm),
-both cells' areas, steps, wall time, and the apparent contact of the free surfaces: R_c_app (µm)
-and the contact angle theta_app (degrees), where spheres fitted to each cell's nodes further
-than 2h from the contact plane cut it (:func:`cellshell.experiments.measure.apparent_contact`;
-the truncated-sphere limit describes these). The contact region is that of the contact model
-(``contact.model``): for the local law the region where the gap is below h/2
-(:mod:`cellshell.contact.local_law`). How R_c compares with the liquid (Young–Dupré) limit and
+both cells' areas, steps, wall time, the range h (µm) of the contact law, and the apparent
+contact of the free surfaces: R_c_app (µm) and the contact angle theta_app (degrees), where
+spheres fitted to each cell's nodes further than 2h from the contact plane cut it
+(:func:`cellshell.experiments.measure.apparent_contact`; the truncated-sphere limit describes
+these). The contact region of R_c is that of the contact model (``contact.model``): for the
+local law the region where the gap is below h/2 (:mod:`cellshell.contact.local_law`). How R_c compares with the liquid (Young–Dupré) limit and
 converges with the mesh, and why the sphere model's front stops on mesh rings, is in
 ``docs/validation.md`` (Contact).
 """
@@ -33,7 +33,7 @@ from cellshell.experiments.protocol import run_protocol
 from cellshell.model import make_cell
 from cellshell.solver.integrate import Simulation, State
 
-UNITS = {"A_c": "um^2", "A_c_A": "um^2", "A_c_B": "um^2", "R_c": "um", "R_c_app": "um", "theta_app": "deg",
+UNITS = {"A_c": "um^2", "A_c_A": "um^2", "A_c_B": "um^2", "R_c": "um", "R_c_app": "um", "theta_app": "deg", "h": "um",
          "steps": "1", "wall_s": "s", "sim_time": "s", "t": "s"}
 SAMPLE_EVERY = 0.1   # s
 
@@ -112,7 +112,7 @@ def run(cfg, out: Path | None = None, vtk: bool = False) -> ExperimentResult:
     if status == Status.ok and A <= 0:
         status, message = Status.not_reached, "the cells never touched"
     values = {"A_c": A, "A_c_A": A_a, "A_c_B": A_b, "R_c": float(np.sqrt(A / np.pi)),
-              "R_c_app": float("nan"), "theta_app": float("nan"),
+              "R_c_app": float("nan"), "theta_app": float("nan"), "h": contact.h,
               "steps": end.state.step, "sim_time": end.state.t, "wall_s": end.wall_s}
     if A > 0 and np.all(np.isfinite(end.state.x)):
         try:

@@ -2,7 +2,10 @@
 
 ``register(app)`` adds them to the main typer app (called from :mod:`cellshell.cli`). Bad input
 (config, units, level outside the data, missing files) prints one ``error: ...`` line on stderr
-and exits with code 2. ``cellshell sweep`` exits 0 when every selected point has a part, else 1.
+and exits with code 2. ``cellshell sweep`` and ``cellshell dpa`` exit 0 when every selected point
+has a part with a physical outcome (``ok`` or ``not_reached``), 3 when every point has a part but
+some ended ``diverged``, ``timeout``, ``failed`` or ``crashed`` (rerun them with ``--retry``), and
+1 when points have no part (``EXIT_*`` below).
 """
 
 from __future__ import annotations
@@ -27,7 +30,19 @@ SHARD_HELP = "Run only points with index % N == K-1 (K = 1..N), e.g. for job arr
 RETRY_HELP = "Rerun points whose part has one of these statuses, comma-separated (e.g. crashed,failed)."
 
 
-def _fail(message: str, code: int = 2) -> NoReturn:
+EXIT_OK, EXIT_MISSING, EXIT_ERROR, EXIT_BAD_POINTS = 0, 1, 2, 3
+PHYSICAL = ("ok", "not_reached")      # statuses that are outcomes of the physics, not of the run
+
+
+def exit_code(summary) -> int:
+    """The sweep's exit code from its SweepSummary (module docstring)."""
+    if summary.missing:
+        return EXIT_MISSING
+    bad = sum(n for s, n in summary.table.items() if s not in PHYSICAL)
+    return EXIT_BAD_POINTS if bad else EXIT_OK
+
+
+def _fail(message: str, code: int = EXIT_ERROR) -> NoReturn:
     line = message if message.startswith(("config error:", "error:")) else f"error: {message}"
     typer.echo(line, err=True)
     raise typer.Exit(code)
@@ -76,7 +91,7 @@ def _run_and_report(run, json_summary: bool = False) -> None:
     Console(file=sys.stdout).print(summary_table(summary))
     if summary.results is not None:
         typer.echo(f"results: {summary.results}")
-    raise typer.Exit(0 if summary.missing == 0 else 1)
+    raise typer.Exit(exit_code(summary))
 
 
 def register(app: typer.Typer) -> None:

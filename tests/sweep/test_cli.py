@@ -99,7 +99,7 @@ def test_holes_are_reported(tmp_path, app, registry):
     (tmp_path / "sweep.yaml").write_text(SWEEP)
     res = invoke(app, "sweep", "toy_ma", tmp_path / "sweep.yaml", "--out", tmp_path / "o",
                  "--backend", "serial", "--no-progress")
-    assert res.exit_code == 0
+    assert res.exit_code == 3, res.output          # every point has a part, one of them failed
     res = invoke(app, "isosurface", tmp_path / "o", "--level", "0.25", "--samples", "0")
     assert res.exit_code == 0, res.output
     assert "1 grid points without a value" in res.output and "failed" in res.output
@@ -141,3 +141,22 @@ def test_main_cli_has_the_sweep_commands():
         pytest.skip("cellshell.cli not importable yet")
     for cmd in ("sweep", "collect", "isosurface", "dpa", "plot"):
         assert cmd in res.stdout
+
+
+def test_exit_code_tells_physical_outcomes_from_broken_points():
+    """0: every point ok or not_reached; 3: every point has a part but some diverged, timed out,
+    failed or crashed; 1: points without a part (a shard of a sweep counts only its points)."""
+    from collections import Counter
+    from types import SimpleNamespace
+
+    from cellshell.sweep.cli import exit_code
+
+    def summary(selected, **table):
+        s = SimpleNamespace(selected=selected, table=Counter(table))
+        s.missing = selected - sum(s.table.values())
+        return s
+
+    assert exit_code(summary(4, ok=3, not_reached=1)) == 0
+    for bad in ("diverged", "timeout", "failed", "crashed"):
+        assert exit_code(summary(4, ok=3, **{bad: 1})) == 3
+    assert exit_code(summary(4, ok=2, failed=1)) == 1
