@@ -1,10 +1,12 @@
 """Contact radius against its analytic limit and under mesh refinement (the contact-front issue).
 
-Cases (each an ``adhere`` run; R_c = √(A_c/π), A_c the contact region of the contact model):
+Cases (each an ``adhere`` run; R_c = √(A_c/π), A_c the contact region of the contact model;
+R_c_app and θ_app the apparent contact of the free surfaces, :func:`cellshell.experiments.measure.apparent_contact`):
 
 * ``liquid``: two tension-only cells (E_c = 0.01 kPa, so E_c·t_c = 0.75 % of γ = 0.4 nN/µm;
   K = 100 kPa; fluid meshes kept even by ``mesh.tangential_stiffness`` = γ) with w/γ = 0.25, 1.0, 1.5, against two truncated spheres with the Young–Dupré
-  angle cos θ = 1 − w/(2γ) and conserved volume (:func:`cellshell.theory.R_c_truncated_spheres`);
+  angle cos θ = 1 − w/(2γ) and conserved volume (:func:`cellshell.theory.R_c_truncated_spheres`),
+  sharp (h = 0) and at the law's range h (the Dugdale zone's line tension);
 * ``table1``: Table 1 doublets at w = 0.2 and 0.5 nN/µm; the reference is the finest mesh run.
 
 Run:  python benchmarks/contact_convergence.py [--case liquid|table1] [--vertices 642 2562]
@@ -21,6 +23,7 @@ import time
 
 from cellshell.config import load_config
 from cellshell.experiments.adhere import adhere
+from cellshell.experiments.measure import apparent_contact
 from cellshell.theory import R_c_truncated_spheres
 
 LIQUID = ["cell.E_c=0.01", "cell.K=100", "cell.gamma=0.4", "solver.dt=0.5 ms", "mesh.tangential_stiffness=0.4"]
@@ -33,7 +36,8 @@ def run(nv, model, w, extra, max_time, window, rate):
     t0 = time.perf_counter()
     (a, b), contact, end, steady = adhere(cfg)
     A = 0.5 * sum(steady.area())
-    return cfg, math.sqrt(A / math.pi), end, time.perf_counter() - t0, contact.h
+    app = apparent_contact(end.state.x[:a.n], end.state.x[a.n:], 2.0 * contact.h)
+    return cfg, math.sqrt(A / math.pi), app, end, time.perf_counter() - t0, contact.h
 
 
 def main() -> None:
@@ -52,19 +56,24 @@ def main() -> None:
     if args.case == "liquid":
         for r in args.ratios:
             for nv in args.vertices:
-                cfg, Rc, end, wall, h = run(nv, args.model, r * 0.4, LIQUID + args.set,
-                                            args.max_time, args.window, args.rate)
-                ref = float(R_c_truncated_spheres(cfg.cell.R, cfg.contact.w, cfg.cell.gamma))
-                print(f"liquid w/γ={r:<5g} {nv:6d} vertices  h={h:.3f} µm  R_c={Rc:.3f} µm  "
-                      f"theory {ref:.3f}  ratio {Rc / ref:.3f}  {end.status.value} at t={end.state.t:.1f} s  "
+                cfg, Rc, app, end, wall, h = run(nv, args.model, r * 0.4, LIQUID + args.set,
+                                                 args.max_time, args.window, args.rate)
+                R, w, g = cfg.cell.R, cfg.contact.w, cfg.cell.gamma
+                ref, ref_h = (float(R_c_truncated_spheres(R, w, g, hh)) for hh in (0.0, h))
+                theta = math.degrees(math.acos(1.0 - w / (2.0 * g)))
+                print(f"liquid w/γ={r:<5g} {nv:6d} vertices  h={h:.3f} µm  R_c={Rc:.3f} µm ({Rc / ref:.3f})  "
+                      f"R_c_app={app['R_c']:.3f} µm: {app['R_c'] / ref:.3f} of sharp {ref:.3f}, "
+                      f"{app['R_c'] / ref_h:.3f} of range-h {ref_h:.3f}  θ_app={math.degrees(app['theta']):.1f}° "
+                      f"(Young–Dupré {theta:.1f}°)  {end.status.value} at t={end.state.t:.1f} s  "
                       f"{end.state.step} steps  {wall:.0f} s wall", flush=True)
     else:
         for w in args.w:
             for nv in args.vertices:
-                cfg, Rc, end, wall, h = run(nv, args.model, w, args.set, args.max_time, args.window,
-                                            args.rate)
+                cfg, Rc, app, end, wall, h = run(nv, args.model, w, args.set, args.max_time, args.window,
+                                                 args.rate)
                 rows.append((w, nv, Rc))
                 print(f"table1 w={w:<5g} {nv:6d} vertices  h={h:.3f} µm  R_c={Rc:.3f} µm  "
+                      f"R_c_app={app['R_c']:.3f} µm  θ_app={math.degrees(app['theta']):.1f}°  "
                       f"{end.status.value} at t={end.state.t:.1f} s  {end.state.step} steps  {wall:.0f} s wall",
                       flush=True)
             fine = max((r for r in rows if r[0] == w), key=lambda r: r[1])

@@ -127,6 +127,8 @@ def to_canonical(value: Any, unit: str) -> float:
             pass
         if not text:
             raise UnitError(f"empty value; {_expected(unit)}")
+        if not any(ch.isdigit() for ch in text):   # a bare unit ("a" is pint's year, "m" a metre)
+            raise UnitError(f"{value!r} is not a number; {_expected(unit)}")
         try:
             q = ureg.Quantity(text)
         except Exception:  # pint raises several error types (undefined unit, syntax, ...)

@@ -8,9 +8,9 @@ from cellshell.config import load_config
 from cellshell.experiments import run_experiment
 from cellshell.theory import R_c_truncated_spheres
 
-# liquid-limit contact radius at 642 vertices: the half-width of the widened Dugdale zone over
-# the contact radius, h/(2R_c) = 0.9/(2·5.5) ≈ 8 % at w/γ = 1 (docs/validation.md, Contact)
-TOL_642 = 0.08
+# liquid limit at 642 vertices: the apparent contact radius against the truncated spheres at the
+# law's range h (one edge, 0.9 µm), the bound the issue asks of 2562 vertices
+TOL_642 = 0.03
 
 
 def _adhere(w):
@@ -76,9 +76,10 @@ def _liquid(ratio, g=0.4):
     cfg = load_config("configs/adhere_quick.yaml", [
         "cell.E_c=0.01", "cell.K=100", f"cell.gamma={g}", f"contact.w={ratio * g}", "solver.dt=0.5 ms",
         f"mesh.tangential_stiffness={g}",
-        "adhere.max_time=20", "adhere.window=10", "adhere.steady_rate=5e-4"])
-    res = run_experiment("adhere", cfg)
-    return res.values["R_c"], float(R_c_truncated_spheres(cfg.cell.R, cfg.contact.w, g))
+        "adhere.max_time=30", "adhere.window=10", "adhere.steady_rate=5e-4"])
+    v = run_experiment("adhere", cfg).values
+    R, w = cfg.cell.R, cfg.contact.w
+    return v["R_c_app"], float(R_c_truncated_spheres(R, w, g, v["h"])), float(R_c_truncated_spheres(R, w, g))
 
 
 @pytest.fixture(scope="module")
@@ -89,20 +90,21 @@ def liquid():
 
 @pytest.mark.slow
 @pytest.mark.parametrize("ratio", [
-    pytest.param(0.25, marks=pytest.mark.xfail(strict=True, reason=(
-        "642 vertices: R_c = 3.51 µm against 2.92 (+20 %): the range of one edge (0.9 µm) widens a "
-        "shallow (29°) contact; docs/validation.md"))),
-    1.0,
+    0.25,
+    pytest.param(1.0, marks=pytest.mark.xfail(strict=True, reason=(
+        "642 vertices: R_c_app = 0.951 of the truncated spheres at h = 0.9 µm (57.5° against 61.4°): "
+        "the front stops short; docs/validation.md"))),
     pytest.param(1.5, marks=pytest.mark.xfail(strict=True, reason=(
-        "642 vertices: R_c = 5.92 µm against 6.60 (−10 %; 6.1 at 11 s, then falling slowly): a 76° front "
-        "stops short on the mesh; docs/validation.md"))),
+        "642 vertices: R_c_app = 0.849 of the truncated spheres at h = 0.9 µm (62° against 76°): "
+        "the steep front stops short; docs/validation.md"))),
 ])
 def test_liquid_doublet_reaches_truncated_spheres(liquid, ratio):
     """Two tension-only cells (E_c·t_c = 0.75 % of γ, bending negligible; their fluid meshes
-    kept even by tangential springs, ``mesh.tangential_stiffness`` = γ) adhere to the contact
-    radius of two truncated spheres with the Young–Dupré angle cos θ = 1 − w/(2γ) and conserved
-    volume (:func:`cellshell.theory.R_c_truncated_spheres`), at 642 vertices within TOL_642 (the
-    regularised range biases R_c by O(h/R_c), h one edge: 0.9 µm here). Measured at w/γ = 1:
-    R_c = 5.64–5.71 µm from 13 to 21 s, 1.03–1.04 of theory."""
-    Rc, ref = liquid[ratio]
-    assert Rc == pytest.approx(ref, rel=TOL_642), (Rc, ref)
+    kept even by tangential springs, ``mesh.tangential_stiffness`` = γ) adhere to two truncated
+    spheres with the Young–Dupré angle cos θ = 1 − w/(2γ), corrected for the Dugdale zone of the
+    law's range h (:func:`cellshell.theory.R_c_truncated_spheres`), and conserved volume. The
+    apparent contact radius of the free surfaces (what the theory describes) within TOL_642; the
+    range widens the sharp limit by 8 % at w/γ = 0.25 and 2 % at 1.0 (h = 0.9 µm, one edge)."""
+    Rc, ref_h, ref_sharp = liquid[ratio]
+    assert ref_h > ref_sharp
+    assert Rc == pytest.approx(ref_h, rel=TOL_642), (Rc, ref_h, ref_sharp)

@@ -44,6 +44,8 @@ def test_to_canonical_converts(value, unit, expected):
     ("2 s", "", ["is a time", "dimensionless"]),
     ("0.5", "kPa", None),
     ("3 blorps", "um", ["cannot read", "length in µm"]),
+    ("a", "nN", ["'a' is not a number", "force in nN"]),          # pint would read a year
+    ("kPa", "kPa", ["'kPa' is not a number"]),
     (True, "s", ["boolean"]),
     ([1], "s", ["not a number"]),
 ])

@@ -47,6 +47,7 @@ resumes without losing finished points or leaving half-written files.
 
 from __future__ import annotations
 
+import hashlib
 import importlib
 import inspect
 import os
@@ -521,6 +522,40 @@ def run_points(grid: Grid, experiment: str, out: str | Path, *, jobs: int | None
     return summary
 
 
+SWEEP_ID = "sweep.id"      # sha1 of the sweep's point keys, in index order
+
+
+def sweep_identity(grid: Grid) -> str:
+    """What makes a sweep the same sweep: its points (their config keys, in order)."""
+    return hashlib.sha1("\n".join(p.key for p in grid.points).encode()).hexdigest()
+
+
+def claim_folder(out: Path, grid: Grid) -> None:
+    """Make ``out`` the folder of ``grid``'s sweep, or refuse: a folder holds one sweep.
+
+    A new folder gets ``sweep.id``; a folder with another sweep's id, or (made before ids were
+    written) with parts of points that are not in this grid, is a SweepError.
+    """
+    ident = sweep_identity(grid)
+    id_file = out / SWEEP_ID
+    if id_file.is_file():
+        if id_file.read_text().strip() != ident:
+            raise SweepError(f"{out} holds another sweep (its points differ from this one's): "
+                             "choose another --out, or delete the folder to start over")
+        return
+    parts = out / "parts"
+    if parts.is_dir():
+        keys = {p.key for p in grid.points}
+        foreign = [f.stem for f in parts.glob("*.parquet") if f.stem not in keys]
+        if foreign:
+            raise SweepError(f"{out} holds parts of another sweep ({len(foreign)} points not in this one, "
+                             f"e.g. {foreign[0]}): choose another --out")
+    out.mkdir(parents=True, exist_ok=True)
+    tmp = id_file.with_suffix(".tmp")
+    tmp.write_text(ident + "\n")
+    os.replace(tmp, id_file)
+
+
 def run_sweep(sweep: SweepConfig, out: str | Path, *, experiment: str | None = None,
               overrides: Sequence[str] = (), **kwargs: Any) -> SweepSummary:
     """Expand ``sweep`` (with CLI ``overrides`` of the base), keep a copy ``out/sweep.yaml``,
@@ -530,9 +565,14 @@ def run_sweep(sweep: SweepConfig, out: str | Path, *, experiment: str | None = N
         raise SweepError("no experiment given (sweep file has no 'experiment:' and none was passed)")
     if experiment and sweep.experiment and experiment != sweep.experiment:
         raise SweepError(f"the sweep file is for experiment {sweep.experiment!r}, not {experiment!r}")
+    backend = kwargs.get("backend", "local")
+    if backend not in BACKENDS:                       # before the folder is made
+        raise SweepError(f"unknown backend {backend!r}; expected one of {', '.join(BACKENDS)}")
     grid = expand(sweep, overrides)
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    if out.exists() and not out.is_dir():
+        raise SweepError(f"--out {out}: is a file; expected a sweep folder (new or of this sweep)")
+    claim_folder(out, grid)
     record = sweep.model_copy(deep=True)
     record.experiment = name
     if overrides:

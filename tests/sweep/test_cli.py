@@ -111,6 +111,8 @@ def test_errors_exit_2_with_one_line(tmp_path, app, registry):
     out = tmp_path / "o"
     (tmp_path / "empty").mkdir()
     (tmp_path / "inf_axis.yaml").write_text(SWEEP.replace("stop: 35", "stop: .inf"))
+    (tmp_path / "other.yaml").write_text(SWEEP.replace("num: 5}\n  cell.t_c", "num: 3}\n  cell.t_c"))
+    (tmp_path / "afile").write_text("x")
     invoke(app, "sweep", "toy_ma", tmp_path / "sweep.yaml", "--out", out, "--backend", "serial",
            "--no-progress", "--shard", "1/50")
     cases = [
@@ -126,11 +128,19 @@ def test_errors_exit_2_with_one_line(tmp_path, app, registry):
         (["sweep", "toy_ma", tmp_path / "sweep.yaml", "--point-timeout", "nan"], "--point-timeout"),
         (["sweep", "toy_ma", tmp_path / "inf_axis.yaml"], "not a finite number"),
         (["dpa", "--from-surface", tmp_path / "none.parquet"], "samples file not found"),
+        (["sweep", "toy_ma", tmp_path / "sweep.yaml", "--out", tmp_path / "afile"], "is a file"),
+        (["sweep", "toy_ma", tmp_path / "other.yaml", "--out", out], "holds another sweep"),
+        (["sweep", "toy_ma", tmp_path / "sweep.yaml", "--out", tmp_path / "new", "--backend", "foo"],
+         "'foo'"),
     ]
     for args, text in cases:
         res = invoke(app, *args)
         assert res.exit_code == 2, (args, res.output)
         assert text in res.output and res.output.strip().count("\n") == 0, (args, res.output)
+    assert not (tmp_path / "new").exists()            # a bad option makes no folder
+    res = invoke(app, "sweep", "toy_ma", tmp_path / "sweep.yaml", "--out", out, "--backend", "serial",
+                 "--no-progress", "--shard", "2/50")  # the same sweep resumes into its folder
+    assert res.exit_code == 0, res.output
 
 
 def test_main_cli_has_the_sweep_commands():
