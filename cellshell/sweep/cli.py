@@ -94,6 +94,16 @@ def _run_and_report(run, json_summary: bool = False) -> None:
     raise typer.Exit(exit_code(summary))
 
 
+def _refuse_unreadable(directory: Path) -> None:
+    """A part that does not read back is named, never taken for a missing point (exit 1)."""
+    from cellshell.sweep.store import PartStore
+
+    bad = PartStore(directory).unreadable()
+    if bad:
+        _fail(f"{len(bad)} part(s) do not read back, e.g. {bad[0]}: rerun the sweep, which moves "
+              "them to DIR/corrupt/ and recomputes their points", EXIT_MISSING)
+
+
 def register(app: typer.Typer) -> None:
     """Add ``sweep``, ``collect``, ``isosurface``, ``dpa`` and ``plot surface|ma`` to ``app``."""
 
@@ -150,6 +160,7 @@ def register(app: typer.Typer) -> None:
 
         if not PartStore(directory).parts.is_dir():
             _fail(f"{directory}: no parts/ folder (is this a sweep output folder?)")
+        _refuse_unreadable(directory)
         path = collect(directory, out)
         import pyarrow.parquet as pq
 
@@ -172,6 +183,7 @@ def register(app: typer.Typer) -> None:
         """Marching cubes of FIELD = LEVEL on the sweep grid, mapped to parameter space, resampled."""
         from cellshell.surface import isosurface, load_volume, sample_surface, write_surface
 
+        _refuse_unreadable(directory)
         try:
             vol = load_volume(directory, field)
             surf = isosurface(vol, level)

@@ -474,6 +474,9 @@ def run_points(grid: Grid, experiment: str, out: str | Path, *, jobs: int | None
     t_start = time.perf_counter()
     selected = select_shard(grid.points, shard)
     existing = store.keys()
+    for path in store.quarantine([p.key for p in selected if p.key in existing]):
+        print(f"warning: unreadable part moved to {path}; its point is recomputed", file=sys.stderr)
+        existing.discard(path.name.split(".")[0])
     todo = [p for p in selected
             if p.key not in existing or (retry and store.status(p.key) in retry)]
     summary = SweepSummary(experiment, out, len(grid.points), len(selected), len(selected) - len(todo))

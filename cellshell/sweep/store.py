@@ -3,6 +3,7 @@
 Layout of a sweep folder::
 
     DIR/sweep.yaml                 self-contained copy of the sweep config (paths absolute)
+    DIR/sweep.id                   sha1 of the point keys: the folder's sweep (runner.claim_folder)
     DIR/parts/<key>.parquet        one row per finished point (any status)
     DIR/tables/<key>/<name>.parquet  the experiment's curves (e.g. L_p(ΔP)), when it returns any
     DIR/results.parquet            all parts compacted (``cellshell collect``)
@@ -164,6 +165,24 @@ class PartStore:
         if not self.parts.is_dir():
             return set()
         return {p.stem for p in self.parts.glob("*.parquet")}
+
+    def quarantine(self, keys: Iterable[str]) -> list[Path]:
+        """Move the parts of ``keys`` that do not read back (truncated, not Parquet, no status)
+        to ``DIR/corrupt/`` (never deleted) so that their points are recomputed; returns the
+        new paths."""
+        moved = []
+        stamp = datetime.now(timezone.utc).strftime("%Y%m%dT%H%M%S")
+        for key in keys:
+            if self.exists(key) and self.status(key) is None:
+                dest = self.root / "corrupt" / f"{key}.{stamp}.parquet"
+                dest.parent.mkdir(parents=True, exist_ok=True)
+                os.replace(self.path(key), dest)
+                moved.append(dest)
+        return moved
+
+    def unreadable(self) -> list[Path]:
+        """Parts that do not read back (see :meth:`quarantine`)."""
+        return [self.path(k) for k in sorted(self.keys()) if self.status(k) is None]
 
     def status(self, key: str) -> str | None:
         try:

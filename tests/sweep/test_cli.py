@@ -170,3 +170,30 @@ def test_exit_code_tells_physical_outcomes_from_broken_points():
     for bad in ("diverged", "timeout", "failed", "crashed"):
         assert exit_code(summary(4, ok=3, **{bad: 1})) == 3
     assert exit_code(summary(4, ok=2, failed=1)) == 1
+
+
+def test_a_corrupt_part_is_named_moved_aside_and_recomputed(tmp_path, app, registry):
+    """Truncate one finished part: collect and isosurface name it (exit 1) instead of counting
+    a missing point; the rerun moves it to DIR/corrupt/ (kept) and recomputes that point only."""
+    counter = tmp_path / "calls.txt"
+    from functools import partial
+
+    registry("toy_ma", partial(toy_ma, counter=str(counter)))
+    (tmp_path / "sweep.yaml").write_text(SWEEP)
+    out = tmp_path / "o"
+    res = invoke(app, "sweep", "toy_ma", tmp_path / "sweep.yaml", "--out", out, "--backend", "serial",
+                 "--no-progress")
+    assert res.exit_code == 0, res.output
+    part = sorted((out / "parts").glob("*.parquet"))[7]
+    part.write_bytes(part.read_bytes()[:100])
+    for args in (["collect", out], ["isosurface", out, "--samples", "0"]):
+        res = invoke(app, *args)
+        assert res.exit_code == 1 and part.name in res.output, (args, res.output)
+        assert res.output.strip().count("\n") == 0
+    calls = len(counter.read_text().splitlines())
+    res = invoke(app, "sweep", "toy_ma", tmp_path / "sweep.yaml", "--out", out, "--backend", "serial",
+                 "--no-progress")
+    assert res.exit_code == 0, res.output
+    assert len(counter.read_text().splitlines()) == calls + 1        # that point only
+    assert [p.name.split(".")[0] for p in (out / "corrupt").iterdir()] == [part.stem]
+    assert len(pd.read_parquet(out / "results.parquet")) == 100
