@@ -47,6 +47,7 @@ resumes without losing finished points or leaving half-written files.
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import importlib
 import inspect
@@ -559,6 +560,36 @@ def claim_folder(out: Path, grid: Grid) -> None:
     os.replace(tmp, id_file)
 
 
+@contextlib.contextmanager
+def folder_lock(out: Path, shard: tuple[int, int] | None = None):
+    """Hold ``out``'s lock while a sweep runs into it (flock: released if the process dies).
+
+    An unsharded run takes ``DIR/.lock`` exclusively; a shard K/N takes it shared and
+    ``DIR/.lock.K-N`` exclusively, so the shards of a job array run side by side while a second
+    run of the same points stops with a SweepError instead of computing them twice.
+    """
+    import fcntl
+
+    out.mkdir(parents=True, exist_ok=True)
+    names = [(".lock", fcntl.LOCK_EX if shard is None else fcntl.LOCK_SH)]
+    if shard is not None:
+        names.append((f".lock.{shard[0]}-{shard[1]}", fcntl.LOCK_EX))
+    handles = []
+    try:
+        for name, mode in names:
+            fh = open(out / name, "a+")
+            handles.append(fh)
+            try:
+                fcntl.flock(fh, mode | fcntl.LOCK_NB)
+            except BlockingIOError:
+                raise SweepError(f"another sweep is running into {out} (its lock {name} is held): "
+                                 "wait for it, or use another --out") from None
+        yield
+    finally:
+        for fh in handles:
+            fh.close()
+
+
 def run_sweep(sweep: SweepConfig, out: str | Path, *, experiment: str | None = None,
               overrides: Sequence[str] = (), **kwargs: Any) -> SweepSummary:
     """Expand ``sweep`` (with CLI ``overrides`` of the base), keep a copy ``out/sweep.yaml``,
@@ -575,6 +606,11 @@ def run_sweep(sweep: SweepConfig, out: str | Path, *, experiment: str | None = N
     out = Path(out)
     if out.exists() and not out.is_dir():
         raise SweepError(f"--out {out}: is a file; expected a sweep folder (new or of this sweep)")
+    with folder_lock(out, kwargs.get("shard")):
+        return _claimed_run(sweep, grid, name, out, overrides, kwargs)
+
+
+def _claimed_run(sweep, grid, name, out, overrides, kwargs) -> SweepSummary:
     claim_folder(out, grid)
     record = sweep.model_copy(deep=True)
     record.experiment = name

@@ -197,3 +197,26 @@ def test_a_corrupt_part_is_named_moved_aside_and_recomputed(tmp_path, app, regis
     assert len(counter.read_text().splitlines()) == calls + 1        # that point only
     assert [p.name.split(".")[0] for p in (out / "corrupt").iterdir()] == [part.stem]
     assert len(pd.read_parquet(out / "results.parquet")) == 100
+
+
+def test_a_second_sweep_into_a_running_folder_stops(tmp_path, app, registry):
+    """While a sweep holds its folder, a second run of it is a one-line error (exit 2) and
+    computes nothing; shards of a job array share the folder (their own points each)."""
+    from cellshell.sweep.runner import folder_lock
+
+    registry("toy_ma", toy_ma)
+    (tmp_path / "sweep.yaml").write_text(SWEEP)
+    out = tmp_path / "o"
+    with folder_lock(out):
+        res = invoke(app, "sweep", "toy_ma", tmp_path / "sweep.yaml", "--out", out, "--backend", "serial",
+                     "--no-progress")
+        assert res.exit_code == 2 and "another sweep is running" in res.output, res.output
+        assert res.output.strip().count("\n") == 0
+    assert not (out / "parts").exists()
+    with folder_lock(out, (1, 50)):
+        res = invoke(app, "sweep", "toy_ma", tmp_path / "sweep.yaml", "--out", out, "--backend", "serial",
+                     "--no-progress", "--shard", "2/50")
+        assert res.exit_code == 0, res.output
+        res = invoke(app, "sweep", "toy_ma", tmp_path / "sweep.yaml", "--out", out, "--backend", "serial",
+                     "--no-progress", "--shard", "1/50")
+        assert res.exit_code == 2 and "another sweep is running" in res.output, res.output
