@@ -263,14 +263,20 @@ def _valid_roll(shape: tuple[int, ...], ax: int, s: int) -> np.ndarray:
 
 
 # ----------------------------------------------------------------------------- sampling
+MAX_SAMPLES = 5000          # one DPA simulation per sample: more is a mistake, and the thinning is O(n²)
+MAX_CANDIDATES = 200_000
+
+
 def sample_surface(surface: Surface, n: int, seed: int = 0, oversample: int = 60) -> np.ndarray:
     """``(n, 3)`` points spread evenly on ``surface`` (parameter values, axis order ``names``).
 
-    ``oversample·n`` candidates uniform by area, then farthest-point thinning, both in
-    normalised coordinates (:meth:`Surface.normalised`).
+    ``oversample·n`` candidates (at most MAX_CANDIDATES) uniform by area, then farthest-point
+    thinning, both in normalised coordinates (:meth:`Surface.normalised`). n ≤ MAX_SAMPLES.
     """
     if n < 1:
         raise SweepError("--samples must be at least 1")
+    if n > MAX_SAMPLES:
+        raise SweepError(f"--samples {n}: at most {MAX_SAMPLES} (each sample is one DPA simulation)")
     if len(surface.faces) == 0:
         raise SweepError("the surface has no triangles to sample")
     rng = np.random.default_rng(seed)
@@ -278,7 +284,7 @@ def sample_surface(surface: Surface, n: int, seed: int = 0, oversample: int = 60
     areas = _tri_areas(u, surface.faces)
     if areas.sum() <= 0:
         raise SweepError("the surface has zero area")
-    m = max(oversample * n, 200)
+    m = min(max(oversample * n, 200), max(MAX_CANDIDATES, n))
     tri = rng.choice(len(areas), size=m, p=areas / areas.sum())
     r1, r2 = rng.random(m), rng.random(m)
     s1 = np.sqrt(r1)

@@ -181,8 +181,10 @@ def register(app: typer.Typer) -> None:
         seed: Annotated[int, typer.Option("--seed", help="Seed of the resampling.")] = 0,
     ) -> None:
         """Marching cubes of FIELD = LEVEL on the sweep grid, mapped to parameter space, resampled."""
-        from cellshell.surface import isosurface, load_volume, sample_surface, write_surface
+        from cellshell.surface import MAX_SAMPLES, isosurface, load_volume, sample_surface, write_surface
 
+        if samples > MAX_SAMPLES:
+            _fail(f"--samples {samples}: at most {MAX_SAMPLES} (each sample is one DPA simulation)")
         _refuse_unreadable(directory)
         try:
             vol = load_volume(directory, field)

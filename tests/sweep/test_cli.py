@@ -118,6 +118,7 @@ def test_errors_exit_2_with_one_line(tmp_path, app, registry):
     cases = [
         (["isosurface", out, "--level", "5 kPa"], "outside the data range"),
         (["isosurface", out, "--level", "3 m"], "level"),
+        (["isosurface", out, "--level", "0.25", "--samples", "100000"], "at most"),
         (["isosurface", tmp_path / "empty", "--level", "250 Pa"], "no sweep.yaml"),
         (["sweep", "toy_ma", tmp_path / "sweep.yaml", "--shard", "5/3"], "--shard"),
         (["sweep", "toy_ma", tmp_path / "nope.yaml"], "not found"),
