@@ -79,6 +79,8 @@ def plot_surface(sweep_dir: str | Path, surface: str | Path | None = None, dpa_d
         raise SweepError("plot surface needs a 3-axis sweep")
     vol = load_volume(sweep_dir, surf.field)
     samples_p = Path(surface).parent / "samples.parquet" if surface else sweep_dir / "surface" / "samples.parquet"
+    if dpa_dir is not None and not Path(dpa_dir).is_dir():
+        raise SweepError(f"--dpa {dpa_dir}: no such DPA sweep folder")
     dpa_dir = Path(dpa_dir) if dpa_dir else samples_p.parent / "dpa"
     plt = _pyplot()
     from mpl_toolkits.mplot3d import Axes3D  # noqa: F401 - registers the 3d projection
@@ -124,12 +126,12 @@ def plot_ma(sweep_dir: str | Path, level: float | str | None = "250 Pa", field: 
             out: str | Path | None = None, max_panels: int = 6) -> list[Path]:
     """Image slices of ``field`` over axes 0 and 1 at (up to ``max_panels``) values of axis 2,
     with the ``level`` contour; for a 1- or 2-axis sweep, curves of the field vs axis 0."""
-    from cellshell.surface import load_volume, parse_level
+    from cellshell.surface import level_in_range, load_volume
 
     sweep_dir = Path(sweep_dir)
     vol = load_volume(sweep_dir, field)
     plt = _pyplot()
-    lvl = None if level is None else parse_level(level, vol.unit, field)
+    lvl = None if level is None else level_in_range(vol, level)
     fu = vol.unit
     names, vals, d = vol.names, vol.values, vol.data
     if d.ndim != 3:

@@ -125,6 +125,10 @@ def load_volume(sweep_dir: str | Path, field: str = "P_c") -> Volume:
         outputs = [c for c in df.columns if "." not in c and df[c].dtype.kind == "f"]
         raise SweepError(f"{sweep_dir}: no column {field!r} in the results; numeric outputs: "
                          f"{', '.join(outputs) or 'none'}")
+    if df[field].dtype.kind not in "fiu":
+        outputs = [c for c in df.columns if "." not in c and df[c].dtype.kind == "f"]
+        raise SweepError(f"--field {field}: not a numeric result column; numeric outputs: "
+                         f"{', '.join(outputs) or 'none'}")
     missing = [n for n in names if n not in df.columns]
     if missing:
         raise SweepError(f"{sweep_dir}: results have no column for axis {missing[0]!r}")
@@ -159,6 +163,21 @@ def parse_level(level: float | str, unit: str, field: str = "field") -> float:
     return to_canonical(level, unit or None, f"--level for {field}")
 
 
+def level_in_range(volume: Volume, level: float | str) -> float:
+    """``level`` in the field's unit, checked to lie within the finite data (SweepError)."""
+    lvl = parse_level(level, volume.unit, volume.field)
+    d, u = volume.data, volume.unit
+    if not np.isfinite(d).any():
+        raise SweepError(f"no finite {volume.field} values on the grid (all points failed or missing)")
+    lo, hi = float(np.nanmin(d)), float(np.nanmax(d))
+    if not (lo <= lvl <= hi):
+        raise SweepError(
+            f"level {lvl:g} {u} of {volume.field} lies outside the data range "
+            f"[{lo:g}, {hi:g}] {u} of the sweep; widen the axes or choose another level"
+        )
+    return lvl
+
+
 def isosurface(volume: Volume, level: float | str) -> Surface:
     """Marching cubes of ``volume`` at ``level`` (number in the field's unit, or unit string).
 
@@ -167,18 +186,10 @@ def isosurface(volume: Volume, level: float | str) -> Surface:
     """
     if volume.data.ndim != 3:
         raise SweepError(f"an isosurface needs 3 swept axes; this sweep has {volume.data.ndim}")
-    lvl = parse_level(level, volume.unit, volume.field)
-    d = volume.data
+    lvl = level_in_range(volume, level)
+    d, u = volume.data, volume.unit
     finite = np.isfinite(d)
-    u = volume.unit
-    if not finite.any():
-        raise SweepError(f"no finite {volume.field} values on the grid (all points failed or missing)")
     lo, hi = float(np.nanmin(d)), float(np.nanmax(d))
-    if not (lo <= lvl <= hi):
-        raise SweepError(
-            f"level {lvl:g} {u} of {volume.field} lies outside the data range "
-            f"[{lo:g}, {hi:g}] {u} of the sweep; widen the axes or choose another level"
-        )
     shape = d.shape
     if min(shape) < 2:
         raise SweepError(f"an isosurface needs at least 2 points per axis; grid shape {shape}")
@@ -370,8 +381,12 @@ def load_surface(path: str | Path) -> Surface:
         path = path / "surface.npz"
     if not path.is_file():
         raise SweepError(f"surface file not found: {path} (run cellshell isosurface first)")
-    z = np.load(path, allow_pickle=False)
-    names = [str(s) for s in z["names"]]
+    try:
+        z = np.load(path, allow_pickle=False)
+        names = [str(s) for s in z["names"]]
+    except (OSError, ValueError, KeyError) as e:
+        raise SweepError(f"cannot read {path} as a surface.npz of cellshell isosurface "
+                         f"({type(e).__name__})") from None
     holes_p = path.with_name("holes.json")
     holes = json.loads(holes_p.read_text()) if holes_p.is_file() else {}
     units = config_api().units()

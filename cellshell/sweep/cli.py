@@ -48,6 +48,34 @@ def _fail(message: str, code: int = EXIT_ERROR) -> NoReturn:
     raise typer.Exit(code)
 
 
+def _describe(exc: BaseException) -> str:
+    """One line for an exception a user's input caused (a file, a column, a value)."""
+    if isinstance(exc, OSError) and exc.filename:
+        return f"{exc.filename}: {exc.strerror or exc}"
+    text = str(exc).splitlines()[0] if str(exc) else ""
+    return f"{type(exc).__name__}: {text}" if text else type(exc).__name__
+
+
+def _one_line(fn):
+    """Command wrapper: input errors (files that cannot be read or written, unreadable tables,
+    values of the wrong type) become one ``error:`` line and exit 2; CELLSHELL_DEBUG=1 re-raises."""
+    import functools
+
+    @functools.wraps(fn)
+    def run(*args, **kwargs):
+        try:
+            return fn(*args, **kwargs)
+        except _errors() as exc:
+            _fail(str(exc).splitlines()[0] if str(exc) else type(exc).__name__)
+        except (OSError, ValueError, KeyError, TypeError) as exc:
+            import os
+
+            if os.environ.get("CELLSHELL_DEBUG"):
+                raise
+            _fail(_describe(exc))
+    return run
+
+
 def _errors() -> tuple[type[BaseException], ...]:
     errs: list[type[BaseException]] = [SweepError]
     try:
@@ -108,6 +136,7 @@ def register(app: typer.Typer) -> None:
     """Add ``sweep``, ``collect``, ``isosurface``, ``dpa`` and ``plot surface|ma`` to ``app``."""
 
     @app.command("sweep")
+    @_one_line
     def sweep_cmd(
         experiment: Annotated[str, typer.Argument(metavar="EXPERIMENT", help="Registered experiment, e.g. ma.")],
         config: Annotated[Path, typer.Argument(metavar="CONFIG", help="Sweep YAML (experiment, base, set, axes).")],
@@ -150,6 +179,7 @@ def register(app: typer.Typer) -> None:
         _run_and_report(run)
 
     @app.command("collect")
+    @_one_line
     def collect_cmd(
         directory: Annotated[Path, typer.Argument(metavar="DIR", help="Sweep folder.")],
         out: Annotated[Path | None, typer.Option("--out", "-o", metavar="FILE",
@@ -167,6 +197,7 @@ def register(app: typer.Typer) -> None:
         typer.echo(f"{pq.read_metadata(path).num_rows} rows -> {path}")
 
     @app.command("isosurface")
+    @_one_line
     def isosurface_cmd(
         directory: Annotated[Path, typer.Argument(metavar="DIR", help="Grid sweep folder (3 axes).")],
         level: Annotated[str, typer.Option("--level", help="Iso-value, number in the field's unit or with "
@@ -208,6 +239,7 @@ def register(app: typer.Typer) -> None:
             typer.echo(f"{name}: {p}")
 
     @app.command("dpa")
+    @_one_line
     def dpa_cmd(
         from_surface: Annotated[Path, typer.Option("--from-surface", metavar="FILE",
                                                    help="Samples Parquet from 'cellshell isosurface' "
@@ -257,6 +289,7 @@ def register(app: typer.Typer) -> None:
     plot_app = _plot_group(app)
 
     @plot_app.command("surface")
+    @_one_line
     def plot_surface_cmd(
         directory: Annotated[Path, typer.Argument(metavar="DIR", help="Grid sweep folder.")],
         surface: Annotated[Path | None, typer.Option("--surface", metavar="FILE",
@@ -277,6 +310,7 @@ def register(app: typer.Typer) -> None:
             typer.echo(str(p))
 
     @plot_app.command("ma")
+    @_one_line
     def plot_ma_cmd(
         directory: Annotated[Path, typer.Argument(metavar="DIR", help="Grid sweep folder.")],
         level: Annotated[str, typer.Option("--level", help="Contour drawn on the slices.")] = "250 Pa",

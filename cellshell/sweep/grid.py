@@ -322,7 +322,10 @@ def read_samples(path: Path | None, units: dict[str, str]) -> list[dict[str, flo
         raise SweepError(f"samples file not found: {path}")
     import pandas as pd
 
-    df = pd.read_csv(path) if str(path).endswith(".csv") else pd.read_parquet(path)
+    try:
+        df = pd.read_csv(path) if str(path).endswith(".csv") else pd.read_parquet(path)
+    except (OSError, ValueError) as e:          # empty or corrupt file (pandas/pyarrow errors)
+        raise SweepError(f"cannot read samples file {path}: {str(e).splitlines()[0] if str(e) else type(e).__name__}") from None
     cols = [c for c in df.columns if "." in str(c)]
     if not cols or df.empty:
         raise SweepError(f"{path}: no parameter columns (dotted names such as cell.E_c) or no rows")

@@ -136,10 +136,15 @@ def build_table(row: dict[str, Any], units: dict[str, str], meta: dict[str, Any]
 
 def write_atomic(table: pa.Table, path: Path) -> None:
     """Write ``table`` to ``path`` via a temp file in the same folder and ``os.replace``."""
+    if path.is_dir():
+        raise IsADirectoryError(21, "is a folder; expected a file path", str(path))
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    pq.write_table(table, tmp)
-    os.replace(tmp, path)
+    try:
+        pq.write_table(table, tmp)
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
 
 
 def table_units(schema: pa.Schema) -> dict[str, str]:

@@ -221,3 +221,57 @@ def test_a_second_sweep_into_a_running_folder_stops(tmp_path, app, registry):
         res = invoke(app, "sweep", "toy_ma", tmp_path / "sweep.yaml", "--out", out, "--backend", "serial",
                      "--no-progress", "--shard", "1/50")
         assert res.exit_code == 2 and "another sweep is running" in res.output, res.output
+
+
+@pytest.fixture(scope="module")
+def finished(tmp_path_factory):
+    """A finished 5×5×4 toy sweep with its isosurface."""
+    from cellshell.experiments import REGISTRY
+
+    tmp = tmp_path_factory.mktemp("finished")
+    saved = dict(REGISTRY)
+    REGISTRY["toy_ma"] = toy_ma
+    try:
+        a = typer.Typer()
+        register(a)
+        (tmp / "sweep.yaml").write_text(SWEEP)
+        out = tmp / "o"
+        assert invoke(a, "sweep", "toy_ma", tmp / "sweep.yaml", "--out", out, "--backend", "serial",
+                      "--no-progress").exit_code == 0
+        assert invoke(a, "isosurface", out, "--level", "250 Pa", "--samples", "4").exit_code == 0
+    finally:
+        REGISTRY.clear()
+        REGISTRY.update(saved)
+    return tmp, out
+
+
+@pytest.mark.parametrize("case", ["empty_csv", "zero_parquet", "bad_parquet", "iso_status", "plot_status",
+                                  "iso_out", "plot_out", "collect_out", "collect_dir", "bad_surface",
+                                  "missing_dpa", "plot_level"])
+def test_input_errors_are_one_line(case, finished, app):
+    """Bad files and options of collect / isosurface / dpa / plot: exit 2, one line, no traceback
+    (a traceback would raise here), and nothing half-written."""
+    tmp, out = finished
+    (tmp / "empty.csv").write_text("")
+    (tmp / "zero.parquet").write_bytes(b"")
+    (tmp / "bad.parquet").write_bytes(b"PAR1 not parquet")
+    (tmp / "afile").write_text("x")
+    dpa = ["dpa", "--config", CONFIGS / "dpa_quick.yaml", "--backend", "serial", "--from-surface"]
+    args, text = {
+        "empty_csv": (dpa + [tmp / "empty.csv"], "cannot read samples file"),
+        "zero_parquet": (dpa + [tmp / "zero.parquet"], "cannot read samples file"),
+        "bad_parquet": (dpa + [tmp / "bad.parquet"], "cannot read samples file"),
+        "iso_status": (["isosurface", out, "--field", "status"], "not a numeric result column"),
+        "plot_status": (["plot", "ma", out, "--field", "status"], "not a numeric result column"),
+        "iso_out": (["isosurface", out, "-o", tmp / "afile" / "s.parquet"], "afile"),
+        "plot_out": (["plot", "ma", out, "-o", tmp / "afile" / "p"], "afile"),
+        "collect_out": (["collect", out, "--out", tmp / "afile" / "r.parquet"], "afile"),
+        "collect_dir": (["collect", out, "--out", out], "is a folder"),
+        "bad_surface": (["plot", "surface", out, "--surface", tmp / "bad.parquet"], "cannot read"),
+        "missing_dpa": (["plot", "surface", out, "--dpa", tmp / "nowhere"], "no such DPA sweep folder"),
+        "plot_level": (["plot", "ma", out, "--level", "50 kPa"], "outside the data range"),
+    }[case]
+    res = invoke(app, *args)
+    assert res.exit_code == 2, res.output
+    assert text in res.output and res.output.strip().count("\n") == 0, res.output
+    assert not list(tmp.glob("**/*.tmp")) and not (tmp / "bad" / "dpa").exists()
