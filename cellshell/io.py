@@ -152,11 +152,13 @@ def read_parquet_units(path: str | Path) -> dict[str, str]:
 
 
 def write_json(obj: Any, path: str | Path) -> Path:
-    """Write ``obj`` as indented JSON (atomic replace)."""
+    """Write ``obj`` as indented, strict JSON (atomic replace); NaN/inf are a ValueError (make
+    them null first, as :meth:`ExperimentResult.summary` does)."""
     path = Path(path)
+    text = json.dumps(obj, indent=2, allow_nan=False) + "\n"
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(json.dumps(obj, indent=2) + "\n", encoding="utf-8")
+    tmp.write_text(text, encoding="utf-8")
     os.replace(tmp, path)
     return path
 

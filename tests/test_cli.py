@@ -169,11 +169,24 @@ def test_subprocess_entry_points(repo_root):
     assert yaml.safe_load(ok.stdout)["cell"]["E_c"] == 0.25
 
 
-def test_ci_script_runs_the_readme_test_command(repo_root):
+def test_ci_script_runs_the_readme_test_command(repo_root, tmp_path):
+    """.ci/run runs the README's test command and passes pytest's exit codes through, except 5
+    (no tests collected), which counts as success: run for real (its install step left out) on
+    a passing, a failing and an empty selection."""
     script = repo_root / ".ci" / "run"
     assert os.access(script, os.X_OK)
     text = script.read_text()
     readme = (repo_root / "README.md").read_text(encoding="utf-8")
     assert 'pip install -e ".[test]" && python -m pytest -q' in readme
-    assert "set -euo pipefail" in text and "python -m pytest -q --timeout=900" in text
-    assert "NUMBA_CACHE_DIR" in text and '-eq 5' in text
+    assert 'python -m pip install --quiet -e ".[test]"' in text
+    (tmp_path / ".ci").mkdir()
+    local = tmp_path / ".ci" / "run"
+    local.write_text(text.replace('python -m pip install --quiet -e ".[test]"', "true"))
+    local.chmod(0o755)
+    (tmp_path / "test_pass.py").write_text("def test_ok():\n    assert True\n")
+    (tmp_path / "test_fail.py").write_text("def test_bad():\n    assert False\n")
+    for args, code in ((["test_pass.py"], 0), (["test_fail.py"], 1), (["test_pass.py", "-k", "nothing"], 0)):
+        res = subprocess.run([str(local), "-p", "no:cacheprovider", *args], capture_output=True, text=True,
+                             cwd=tmp_path, timeout=300)
+        assert res.returncode == code, (args, res.stdout[-500:], res.stderr[-500:])
+    assert "exit code 5" in res.stderr

@@ -74,5 +74,11 @@ def test_parquet_records_units(tmp_path):
 
 
 def test_write_json(tmp_path):
-    p = write_json({"status": "ok", "P_c": 0.25}, tmp_path / "summary.json")
-    assert p.read_text().startswith("{")
+    import json
+
+    obj = {"status": "ok", "P_c": 0.25, "L_p": None, "steps": 12}
+    p = write_json(obj, tmp_path / "summary.json")
+    assert json.loads(p.read_text()) == obj
+    with pytest.raises(ValueError):                      # never invalid JSON (NaN is not JSON)
+        write_json({"P_c": float("nan")}, tmp_path / "nan.json")
+    assert not (tmp_path / "nan.json").exists()

@@ -38,7 +38,8 @@ def test_wall_overlap_geometry():
     np.testing.assert_allclose(n[3], [0, 0, -1])
     # a flat tip face out to R_o = 8: a node 0.05 behind the face plane z = −0.5
     d, n = wall_overlap(np.array([[6.0, 0.0, -0.45]]), 3.5, 0.5, 0.0, 8.0)
-    np.testing.assert_allclose(d, [0.05]) and np.testing.assert_allclose(n[0], [0, 0, -1])
+    np.testing.assert_allclose(d, [0.05])
+    np.testing.assert_allclose(n[0], [0, 0, -1])
 
 
 def test_wall_force_and_drag_share_exactly_the_cell_area():

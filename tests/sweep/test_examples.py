@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pandas as pd
 import pytest
+
+from cellshell.config import load_config
 
 from cellshell.sweep.config import load_sweep
 from cellshell.sweep.runner import run_sweep
@@ -22,7 +25,14 @@ def test_quick_sweep_first_point_with_real_ma(tmp_path):
     df = pd.read_parquet(next((tmp_path / "parts").glob("*.parquet")))
     row = df.iloc[0]
     assert (row["cell.E_c"], row["cell.t_c"], row["cell.gamma"], row["mesh.vertices"]) == (5, 0.15, 0, 642)
-    # P_c within the ramp, the aspirated length reached R_p = 3.5 µm
-    assert 0 < row["P_c"] < 1.0
+    # the aspirated length reached R_p = 3.5 µm, and P_c is where the recorded curve L_p(ΔP)
+    # crosses it (within one recording interval of the ramp)
     assert row["L_p"] == pytest.approx(3.5, rel=0.02)
+    curve = pd.read_parquet(tmp_path / "tables" / row["key"] / "curve.parquet")
+    below = curve[curve["L_p"] < 3.5]
+    assert len(below) > 10 and curve["L_p"].iloc[-1] >= 3.5
+    assert below["dP"].max() <= row["P_c"] <= curve["dP"].iloc[-1]
+    cfg = load_config(CONFIGS / "ma_quick.yaml")
+    crossing = np.interp(3.5, curve["L_p"].cummax(), curve["dP"])
+    assert row["P_c"] == pytest.approx(crossing, abs=cfg.ma.rate * cfg.ma.record_every + 1e-9)
     assert row["steps"] > 0 and row["wall_s"] > 0
