@@ -34,8 +34,6 @@ from cellshell.units import Quantity, UnitError, dimension_name, pretty_unit, to
 #: Icosphere vertex counts a config may ask for (the paper's "5-level" mesh has 2562).
 MESH_VERTEX_COUNTS: tuple[int, ...] = tuple(SUPPORTED_VERTICES)
 
-DPA_MODES = ("pulloff", "contact-radius")
-
 
 class ConfigError(Exception):
     """Invalid configuration. ``str(err)`` is one line: ``config error: <field>: <what is wrong>``.
@@ -568,7 +566,7 @@ def _main(argv: Sequence[str] | None = None) -> int:
 
 __all__ = ["Config", "CellParams", "MediumParams", "ContactParams", "MeshParams", "SolverParams",
            "OutputParams", "RelaxConfig", "MAConfig", "AdhereConfig", "DPAConfig", "ConfigError",
-           "MESH_VERTEX_COUNTS", "DPA_MODES", "SECTIONS", "FieldDoc", "load_config", "config_from_dict",
+           "MESH_VERTEX_COUNTS", "SECTIONS", "FieldDoc", "load_config", "config_from_dict",
            "apply_overrides", "override", "read_yaml", "canonical_dict", "field_units",
            "describe_fields", "dump_yaml", "markdown_table", "error_from_validation"]
 

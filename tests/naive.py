@@ -1,4 +1,4 @@
-"""Slow, obviously-correct numpy references of the cortex kernels (STYLE.md item 3).
+"""Slow, obviously-correct numpy references of the cortex kernels (the fast kernels are tested against them).
 
 Written independently of the numba kernels (vectorised numpy or plain loops, other formulas
 where there are several), so that agreement is evidence, not tautology.

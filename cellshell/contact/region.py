@@ -34,15 +34,6 @@ def _J(u, eps):
 
 
 @njit
-def _radial_moments(r, a, c, R, E, sig0):
-    eps = c * c - a * a
-    if eps < 0.0:
-        eps = 0.0
-    Ja = _J(a * a, eps) if a > 0.0 else 0.0
-    return _radial_moments_k(r, a, c, R, E, sig0, eps, Ja)
-
-
-@njit
 def _radial_moments_k(r, a, c, R, E, sig0, eps, Ja):
     """Cumulative radial integrals G(r) = ∫_0^r f(s) s ds and Φ(r) = G(r)/r² for the Hertz
     pressure f = p_H (S2), the adhesive traction f = p_a (S3, −σ0 in a < r < c; for r < a
@@ -100,7 +91,7 @@ def _integrate_region(Q, nQ, a, c, R, E, sig0, T1, T2, res, sign):
     ∫_Q f dA = Σ_e h_e ∫_e G(r)/r² dl and ∫_Q f y dA = Σ_e ν_e ∫_e G(r) dl, G(r) = ∫_0^r f s ds,
     ν_e the outward unit normal and h_e = y·ν_e of edge e. Each edge is split where it crosses
     r = a and r = c, and each piece integrated with 8-point Gauss–Legendre; G is closed form
-    (:func:`_radial_moments`). Linear λ gives ∫ f λ = λ(0)·∫f + ∇λ·∫f y."""
+    (:func:`_radial_moments_k`). Linear λ gives ∫ f λ = λ(0)·∫f + ∇λ·∫f y."""
     if nQ < 3 or c <= 0.0:
         return
     I = np.zeros((3, 3))      # rows: Hertz, adhesion, area; cols: ∫f, ∫f y_x, ∫f y_y

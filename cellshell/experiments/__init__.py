@@ -7,6 +7,7 @@ extra experiments (callables or ``"module:function"`` strings).
 from __future__ import annotations
 
 import importlib
+import inspect
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -26,26 +27,35 @@ def register(name: str, target: str | Callable[..., ExperimentResult]) -> None:
     REGISTRY[name] = target
 
 
+def resolve(target: str | Callable[..., ExperimentResult]) -> Callable[..., ExperimentResult]:
+    """The run function of a registry entry (a callable, or ``"module:function"`` imported)."""
+    if callable(target):
+        return target
+    module, _, func = str(target).partition(":")
+    return getattr(importlib.import_module(module), func)
+
+
 def get_experiment(name: str) -> Callable[..., ExperimentResult]:
     try:
         target = REGISTRY[name]
     except KeyError:
         raise KeyError(f"unknown experiment {name!r}; known: {', '.join(sorted(REGISTRY))}") from None
-    if callable(target):
-        return target
-    module, _, func = target.partition(":")
-    return getattr(importlib.import_module(module), func)
+    return resolve(target)
 
 
 def warmup(name: str) -> None:
     """Compile (or load from numba's on-disk cache) the kernels of experiment ``name`` by a tiny
-    run, so that sweep workers start warm. Experiments without a ``warmup()`` are skipped."""
+    run, so that sweep workers start warm: the ``warmup()`` of the module that holds its run
+    function, if it has one."""
     target = REGISTRY.get(name)
-    if not isinstance(target, str):
+    if target is None:
         return
-    module = importlib.import_module(target.partition(":")[0])
+    if isinstance(target, str):
+        module = importlib.import_module(target.partition(":")[0])
+    else:
+        module = inspect.getmodule(getattr(target, "func", target))   # functools.partial too
     fn = getattr(module, "warmup", None)
-    if fn is not None:
+    if callable(fn):
         fn()
 
 
@@ -54,4 +64,5 @@ def run_experiment(name: str, config: Any, out: Path | None = None, vtk: bool = 
     return get_experiment(name)(config, out=out, vtk=vtk)
 
 
-__all__ = ["ExperimentResult", "Status", "REGISTRY", "register", "get_experiment", "run_experiment", "warmup"]
+__all__ = ["ExperimentResult", "Status", "REGISTRY", "register", "get_experiment", "resolve", "run_experiment",
+           "warmup"]

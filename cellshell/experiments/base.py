@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import dataclass, field
 from enum import Enum
@@ -50,5 +49,3 @@ class ExperimentResult:
             out[k] = v
         return out
 
-    def to_json(self) -> str:
-        return json.dumps(self.summary(), sort_keys=False)

@@ -22,7 +22,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 
 from cellshell.sweep.config import Axis, SweepConfig, SweepError
 
@@ -36,32 +35,7 @@ KEY_PARAMS = (
 #: significant digits kept for floats in keys and axis values (kills linspace round-off)
 SIG_DIGITS = 12
 
-# Fallback units for the parameters the sweep needs when cellshell.config is not importable.
-_FALLBACK_UNITS = {
-    "cell.E_c": "kPa", "cell.t_c": "µm", "cell.gamma": "nN/µm", "cell.R": "µm",
-    "cell.K": "kPa", "cell.eta_c": "kPa*s", "contact.w": "nN/µm", "contact.h0": "µm",
-    "contact.E_cc": "kPa", "medium.eta_l": "kPa*s",
-}
-
-
 # ----------------------------------------------------------------------------- config adapter
-def config_api():
-    """The functions of :mod:`cellshell.config` the sweep needs, or plain-dict stand-ins."""
-    try:
-        from cellshell import config as c
-
-        return _Api(
-            load=c.load_config, from_dict=c.config_from_dict, canonical=c.canonical_dict,
-            units=c.field_units, error=c.ConfigError, apply=c.apply_overrides, real=True,
-        )
-    except ImportError:
-        return _Api(
-            load=_fallback_load, from_dict=_fallback_from_dict, canonical=_fallback_canonical,
-            units=lambda: dict(_FALLBACK_UNITS), error=SweepError, apply=_fallback_apply,
-            real=False,
-        )
-
-
 @dataclass(frozen=True)
 class _Api:
     load: Any
@@ -70,30 +44,14 @@ class _Api:
     units: Any
     error: type
     apply: Any
-    real: bool
 
 
-def _fallback_apply(d: dict, overrides: Sequence[str]) -> dict:
-    d = copy.deepcopy(d)
-    for o in overrides:
-        k, sep, v = o.partition("=")
-        if not sep:
-            raise SweepError(f"override {o!r} is not key=value")
-        set_dotted(d, k.strip(), yaml.safe_load(v))
-    return d
+def config_api() -> _Api:
+    """The functions of :mod:`cellshell.config` the sweep uses (one place to import them)."""
+    from cellshell import config as c
 
-
-def _fallback_load(path, overrides=()):
-    d = {} if path is None else (yaml.safe_load(Path(path).read_text()) or {})
-    return _fallback_apply(d, overrides)
-
-
-def _fallback_from_dict(d):
-    return copy.deepcopy(d)
-
-
-def _fallback_canonical(cfg):
-    return normalise(cfg)
+    return _Api(load=c.load_config, from_dict=c.config_from_dict, canonical=c.canonical_dict,
+                units=c.field_units, error=c.ConfigError, apply=c.apply_overrides)
 
 
 # ----------------------------------------------------------------------------- helpers
@@ -154,34 +112,14 @@ def set_dotted(d: dict[str, Any], key: str, value: Any) -> None:
 def to_canonical(value: Any, unit: str | None, what: str = "value") -> float:
     """A finite number, or a unit string such as ``"250 Pa"``, in ``unit`` (canonical) as a float
     (:func:`cellshell.units.finite_canonical`; :class:`SweepError` naming ``what`` on failure)."""
+    from cellshell.units import UnitError, finite_canonical
+
     if isinstance(value, (np.integer, np.floating)):
         value = float(value)
     try:
-        from cellshell.units import UnitError, finite_canonical as _to
-    except ImportError:  # pragma: no cover - units module is part of the package
-        return _fallback_to_canonical(value, unit, what)
-    try:
-        return _to(value, unit or "")
+        return finite_canonical(value, unit or "")
     except UnitError as e:
         raise SweepError(f"{what}: {e}") from None
-
-
-def _fallback_to_canonical(value: Any, unit: str | None, what: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, str)):
-        raise SweepError(f"{what}: expected a number or a unit string, got {value!r}")
-    if not isinstance(value, str):
-        return float(value)
-    try:
-        return float(value)
-    except ValueError:
-        pass
-    try:
-        import pint
-
-        q = pint.UnitRegistry().Quantity(value.strip())
-        return float(q.to(unit or "").magnitude)
-    except Exception as e:
-        raise SweepError(f"{what}: cannot read {value!r} as {unit or 'a number'} ({e})") from None
 
 
 def round_sig(x: float) -> float:

@@ -49,8 +49,6 @@ from __future__ import annotations
 
 import contextlib
 import hashlib
-import importlib
-import inspect
 import os
 import pickle
 import select
@@ -61,12 +59,13 @@ import time
 import traceback
 import warnings
 from collections import Counter, deque
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import cellshell
+from cellshell.experiments import resolve
 from cellshell.experiments.base import Status
 from cellshell.sweep.config import SweepConfig, SweepError, dump_sweep
 from cellshell.sweep.grid import (
@@ -99,13 +98,6 @@ class Task:
     log: str | None = None  # the guarded child's stdout/stderr go to this file (None: inherited)
 
 
-def _resolve(target: Any) -> Callable[..., Any]:
-    if callable(target):
-        return target
-    module, _, func = str(target).partition(":")
-    return getattr(importlib.import_module(module), func)
-
-
 def _outcome(status: str, message: str = "", **kw: Any) -> dict[str, Any]:
     return {"status": status, "message": message, "values": {}, "units": {}, "tables": {},
             "traceback": "", "wall_s": None, "host": socket.gethostname(), **kw}
@@ -116,7 +108,7 @@ def _compute(task: Task) -> dict[str, Any]:
     t0 = time.perf_counter()
     try:
         cfg = config_api().from_dict(task.config)
-        res = _resolve(task.target)(cfg, out=None, vtk=False)
+        res = resolve(task.target)(cfg, out=None, vtk=False)
         status = Status(res.status).value
         return _outcome(status, str(res.message or ""), values=dict(res.values), units=dict(res.units),
                         tables=dict(res.tables or {}), wall_s=time.perf_counter() - t0)
@@ -245,7 +237,7 @@ def _prepare(task: Task) -> None:
         config_api()
         import pandas  # noqa: F401 - experiments return DataFrames
 
-        _resolve(task.target)
+        resolve(task.target)
     except Exception:  # noqa: BLE001 - the child will report the error as the point's failure
         pass
 
@@ -271,28 +263,12 @@ class SweepSummary:
 
 
 def warmup(experiment: str) -> None:
-    """Compile (or load from numba's cache) the experiment's kernels before workers start.
-
-    Calls ``cellshell.experiments.warmup(name)`` if the registry offers it, else a module-level
-    ``warmup()`` of the experiment's module. Failures only warn: the points then report them.
-    """
+    """:func:`cellshell.experiments.warmup` before workers start; a failure only warns (the
+    points then report it)."""
     try:
         import cellshell.experiments as ex
 
-        hook = getattr(ex, "warmup", None)
-        if callable(hook):
-            hook(experiment)
-            return
-        target = ex.REGISTRY.get(experiment)
-        if target is None:
-            return
-        if isinstance(target, str):
-            module = importlib.import_module(target.partition(":")[0])
-        else:
-            module = inspect.getmodule(getattr(target, "func", target))
-        fn = getattr(module, "warmup", None)
-        if callable(fn):
-            fn()
+        ex.warmup(experiment)
     except Exception as e:  # noqa: BLE001
         warnings.warn(f"warm-up of experiment {experiment!r} failed: {e}", stacklevel=2)
 
@@ -485,7 +461,7 @@ def run_points(grid: Grid, experiment: str, out: str | Path, *, jobs: int | None
     target = ex.REGISTRY[experiment]
     if todo:
         try:  # fail fast (exit 2) instead of recording every point as failed
-            _resolve(target)
+            resolve(target)
         except Exception as e:  # noqa: BLE001
             raise SweepError(f"cannot load experiment {experiment!r} ({target}): {type(e).__name__}: {e}") from None
     logs = (out / "logs").resolve()

@@ -1,4 +1,4 @@
-"""STYLE item 10: the quick sweep config runs with the real MA experiment (one point of it)."""
+"""The quick sweep config runs with the real MA experiment (one point of it)."""
 
 from __future__ import annotations
 

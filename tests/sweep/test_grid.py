@@ -1,4 +1,4 @@
-"""Grid expansion and point keys (STYLE.md item 9: a point is named by its canonical config)."""
+"""Grid expansion and point keys (a point is named by its canonical config)."""
 
 from __future__ import annotations
 
