@@ -141,7 +141,7 @@ class SolverParams(_Section):
         5e-5, "CG tolerance on the force residual, 0.05 pN (Table S3: 5 pN; see cellshell/solver/pcg.py)")
     max_cg_iter: int = Field(2000, gt=0, description="CG iteration cap per time step")
     v_max: Quantity("um/s", gt=0) = _f(1000.0, "node speed above which a run counts as diverged")
-    wall_timeout: Quantity("s", gt=0) | None = _f(None, "wall-clock limit per run (null = none)")
+    wall_timeout: Quantity("s", gt=0) | None = _f(None, "wall-clock limit per run, set-up included (null = none)")
     max_time: Quantity("s", gt=0) = _f(600.0, "simulated-time cap for any protocol")
 
 

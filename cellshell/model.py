@@ -22,6 +22,8 @@ cached, and then rotated and translated into place.
 
 from __future__ import annotations
 
+import sys
+import time
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -162,8 +164,15 @@ def total_energy(cell: Cell, x: np.ndarray) -> tuple[float, np.ndarray]:
 REST_TOL = 1e-10  # nN, largest residual force component accepted for the resting state
 
 
+REST_REPORT_VERTICES = 10242   # meshes this fine announce their resting state (it takes minutes)
+
+
 @lru_cache(maxsize=64)
 def _rest_state(n_vertices, R, E_c, t_c, nu_c, gamma, K) -> np.ndarray:
+    started = time.perf_counter()
+    if n_vertices >= REST_REPORT_VERTICES:
+        print(f"[rest] resting state of the {n_vertices}-vertex cell (L-BFGS, then Newton) ...",
+              file=sys.stderr, flush=True)
     ref = icosphere(n_vertices, R)
     cell = Cell(ref, CellMaterial(R=R, E_c=E_c, nu_c=nu_c, t_c=t_c, gamma=gamma, K=K))
     x = ref.vertices.copy()
@@ -198,6 +207,8 @@ def _rest_state(n_vertices, R, E_c, t_c, nu_c, gamma, K) -> np.ndarray:
         x = (z0 + d).reshape(shape)
     x = x - x.mean(axis=0)
     x.setflags(write=False)
+    if n_vertices >= REST_REPORT_VERTICES:
+        print(f"[rest] done in {time.perf_counter() - started:.0f} s", file=sys.stderr, flush=True)
     return x
 
 

@@ -1,4 +1,4 @@
-"""Slow, obviously-correct numpy references of the cortex kernels (the fast kernels are tested against them).
+"""Slow, obviously-correct numpy references of the cortex kernels, to test the fast ones against.
 
 Written independently of the numba kernels (vectorised numpy or plain loops, other formulas
 where there are several), so that agreement is evidence, not tautology.

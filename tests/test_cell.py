@@ -104,3 +104,25 @@ def test_cli_run_relax_json(tmp_path):
     assert {"volume_error", "max_speed", "steps", "wall_s"} <= set(s)
     assert abs(s["volume_error"]) < 0.005 and s["max_speed"] < 0.02
     assert (out / "vtk" / "cell.pvd").exists() and len(list((out / "vtk").glob("cell_*.vtu"))) >= 2
+
+
+def test_wall_time_and_budget_count_the_set_up(monkeypatch):
+    """The resting state is part of a run: a set-up that takes 1 s shows in wall_s and spends
+    solver.wall_timeout (a 0.5 s budget ends the run as a timeout at its first step)."""
+    import time
+
+    import cellshell.model as model
+    from cellshell.config import load_config
+    from cellshell.experiments import run_experiment
+
+    real = model._rest_state
+
+    def slow(*args):
+        time.sleep(1.0)
+        return real(*args)
+
+    monkeypatch.setattr(model, "_rest_state", slow)
+    res = run_experiment("relax", load_config("configs/relax_quick.yaml", ["relax.max_time=0.002"]))
+    assert res.values["wall_s"] >= 1.0
+    res = run_experiment("relax", load_config("configs/relax_quick.yaml", ["solver.wall_timeout=0.5"]))
+    assert res.status.value == "timeout" and res.values["steps"] <= 1, res.summary()

@@ -21,6 +21,7 @@ converges with the mesh, and why the sphere model's front stops on mesh rings, i
 from __future__ import annotations
 
 from collections import deque
+import time
 from pathlib import Path
 
 import numpy as np
@@ -87,8 +88,9 @@ class SteadyContact:
 
 def adhere(cfg, out: Path | None = None, vtk: bool = False, name: str = "doublet"):
     """Run the adhesion phase; returns (cells, contact, ProtocolEnd, SteadyContact)."""
+    started = time.perf_counter()
     a, b, contact, x = setup_doublet(cfg)
-    sim = Simulation.from_config([a, b, contact], cfg.solver)
+    sim = Simulation.from_config([a, b, contact], cfg.solver, wall_start=started)
     steady = SteadyContact(contact, a, b, cfg.adhere.min_time, cfg.adhere.steady_rate, cfg.adhere.window)
     series = None
     if vtk and out is not None:
@@ -100,7 +102,7 @@ def adhere(cfg, out: Path | None = None, vtk: bool = False, name: str = "doublet
                        max_time=min(cfg.adhere.max_time, cfg.solver.max_time), vtk=series,
                        vtk_every=cfg.output.vtk_every, faces=faces,
                        point_data=lambda st: {"velocity": st.v, "contact_area": contact.node_area, "cell_id": body},
-                       progress="adhere", describe=steady.describe)
+                       progress="adhere", describe=steady.describe, started=started)
     return (a, b), contact, end, steady
 
 

@@ -20,6 +20,7 @@ P_c quasi-static (halving ``ma.rate`` then changes it by < 2%) at a modest cost 
 from __future__ import annotations
 
 import math
+import time
 from pathlib import Path
 
 import numpy as np
@@ -49,8 +50,9 @@ def setup(cfg):
 
 
 def run(cfg, out: Path | None = None, vtk: bool = False) -> ExperimentResult:
+    started = time.perf_counter()
     cell, pip, x = setup(cfg)
-    sim = Simulation.from_config([cell, pip], cfg.solver)
+    sim = Simulation.from_config([cell, pip], cfg.solver, wall_start=started)
     ma, dt = cfg.ma, cfg.solver.dt
     R_p = ma.R_p
     rows: list[tuple[float, float, float, float]] = []   # (t, ΔP, L_p, V/V* − 1) every record_every
@@ -86,7 +88,7 @@ def run(cfg, out: Path | None = None, vtk: bool = False) -> ExperimentResult:
     max_time = min(cfg.solver.max_time, ma.P_max / (ma.rate * ma.slow_factor) * 1.05 + 1.0)
     end = run_protocol(sim, State(x, np.zeros_like(x)), stop, max_time=max_time, observe=observe,
                        vtk=series, vtk_every=cfg.output.vtk_every, faces=cell.ref.faces,
-                       point_data=lambda st: {"velocity": st.v}, progress="ma")
+                       point_data=lambda st: {"velocity": st.v}, progress="ma", started=started)
     st = end.state
     rows.append((st.t, pip.dP, pip.aspirated_length(st.x), cell.volume(st.x) / cell.V_star - 1.0))
     curve = pd.DataFrame(rows, columns=["t", "dP", "L_p", "volume_error"])

@@ -33,12 +33,15 @@ class ProtocolEnd:
 def run_protocol(sim: Simulation, state: State, stop: StopCondition, *, max_time: float,
                  observe: Callable[[State], None] | None = None, vtk=None, vtk_every: float = 0.0,
                  faces: np.ndarray | None = None, point_data: Callable[[State], dict] | None = None,
-                 progress: str | None = None, describe: Callable[[State], str] | None = None) -> ProtocolEnd:
+                 progress: str | None = None, describe: Callable[[State], str] | None = None,
+                 started: float | None = None) -> ProtocolEnd:
     """Step ``state`` with ``sim`` until ``stop(state)`` returns a Status or t > max_time (s).
 
     ``progress`` names the phase in the report printed to stderr every 5 s of wall time;
-    ``describe(state)`` adds the experiment's own observables to it (e.g. R_c)."""
-    t0 = time.perf_counter()
+    ``describe(state)`` adds the experiment's own observables to it (e.g. R_c). ``started``
+    (``time.perf_counter()`` at the start of the experiment) makes ``wall_s`` count the set-up
+    too (the resting state, the contact detection)."""
+    t0 = time.perf_counter() if started is None else started
     next_frame = 0.0
     last_report = t0
 

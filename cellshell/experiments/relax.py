@@ -9,6 +9,7 @@ largest deviation of a node's distance from the centroid relative to R, speed, s
 
 from __future__ import annotations
 
+import time
 from pathlib import Path
 
 import numpy as np
@@ -20,12 +21,13 @@ from cellshell.solver.integrate import Simulation, State
 
 
 def run(cfg, out: Path | None = None, vtk: bool = False) -> ExperimentResult:
+    started = time.perf_counter()
     cell = make_cell(cfg)
     x_rest = cell.rest_positions(cfg.mesh.rotation_seed)
     rng = np.random.default_rng(cfg.relax.seed)
     u = rng.uniform(-1.0, 1.0, size=(cell.n, 1))
     x = x_rest * (1.0 + cfg.relax.perturbation * u)
-    sim = Simulation.from_config([cell], cfg.solver)
+    sim = Simulation.from_config([cell], cfg.solver, wall_start=started)
     series = None
     if vtk and out is not None:
         from cellshell.io import VTKSeries
@@ -36,7 +38,7 @@ def run(cfg, out: Path | None = None, vtk: bool = False) -> ExperimentResult:
 
     end = run_protocol(sim, State(x, np.zeros_like(x)), stop, max_time=min(cfg.relax.max_time, cfg.solver.max_time),
                        vtk=series, vtk_every=cfg.output.vtk_every, faces=cell.ref.faces,
-                       point_data=lambda st: {"velocity": st.v}, progress="relax")
+                       point_data=lambda st: {"velocity": st.v}, progress="relax", started=started)
     xf = end.state.x
     r = np.linalg.norm(xf - xf.mean(axis=0), axis=1)
     values = {
