@@ -126,8 +126,11 @@ def _human_summary(summary: dict[str, Any], units: dict[str, str], out: Path) ->
         if k in ("status", "message"):
             continue
         unit = units.get(k, "")
+        if v is None:                       # NaN in the result: no value, so no unit either
+            lines.append(f"{k}: n/a")
+            continue
         shown = f"{v:.6g}" if isinstance(v, float) else str(v)
-        lines.append(f"{k}: {shown}{' ' + pretty_unit(unit) if unit else ''}")
+        lines.append(f"{k}: {shown}{' ' + pretty_unit(unit) if unit not in ('', '1') else ''}")
     lines.append(f"output: {out}")
     return "\n".join(lines)
 

@@ -97,14 +97,14 @@ class CellParams(_Section):
 class MediumParams(_Section):
     """Surrounding liquid (Table S3)."""
 
-    eta_l: Quantity("kPa*s", gt=0) = _f(0.001, "liquid viscosity, 1 Pa·s (Table S3)")
+    eta_l: Quantity("kPa*s", gt=0) = _f(0.001, "liquid viscosity (Table S3: 1 Pa·s)")
 
 
 class ContactParams(_Section):
     """Cell-cell Maugis-Dugdale contact and contact friction (Table 1, Table S3)."""
 
     w: Quantity("nN/um", ge=0) = _f(0.5, "cell-cell adhesion energy (Table S3 range 0.05-0.9)")
-    h0: Quantity("um", gt=0) = _f(0.05, "effective range of adhesion, 50 nm (Table 1)")
+    h0: Quantity("um", gt=0) = _f(0.05, "effective range of adhesion (Table 1: 50 nm)")
     E_cc: Quantity("kPa", gt=0) = _f(100.0, "normal contact stiffness (Table S3)")
     nu_cc: Quantity("", ge=0, lt=0.5) = _f(1 / 3, "Poisson's ratio of the contact model")
     lambda_n: Quantity("kPa*s/um", ge=0) = _f(0.05, "normal cell-cell friction (Table S3)")
@@ -136,9 +136,9 @@ class MeshParams(_Section):
 class SolverParams(_Section):
     """Overdamped time integration and conjugate gradient (Table S3)."""
 
-    dt: Quantity("s", gt=0) = _f(0.001, "time step, 1 ms (Table S3)")
+    dt: Quantity("s", gt=0) = _f(0.001, "time step (Table S3: 1 ms)")
     F_res: Quantity("nN", gt=0) = _f(
-        5e-5, "CG tolerance on the force residual, 0.05 pN (Table S3: 5 pN; see cellshell/solver/pcg.py)")
+        5e-5, "CG tolerance on the force residual (Table S3: 5 pN, too loose for the warm start: cellshell/solver/pcg.py)")
     max_cg_iter: int = Field(2000, gt=0, description="CG iteration cap per time step")
     v_max: Quantity("um/s", gt=0) = _f(1000.0, "node speed above which a run counts as diverged")
     wall_timeout: Quantity("s", gt=0) | None = _f(None, "wall-clock limit per run, set-up included (null = none)")
@@ -169,7 +169,7 @@ class MAConfig(_Section):
     k_p: Quantity("kPa/um", gt=0) = _f(40.0, "pipette wall stiffness, Eq. S31 (Table S1)")
     lambda_n_p: Quantity("kPa*s/um", ge=0) = _f(5.0, "normal cell-pipette friction (Table S1)")
     lambda_t_p: Quantity("kPa*s/um", ge=0) = _f(0.1, "tangential cell-pipette friction (Table S1)")
-    rate: Quantity("kPa/s", gt=0) = _f(0.025, "aspiration pressure ramp dΔP/dt, 25 Pa/s (Table S1)")
+    rate: Quantity("kPa/s", gt=0) = _f(0.025, "aspiration pressure ramp dΔP/dt (Table S1: 25 Pa/s)")
     P_max: Quantity("kPa", gt=0) = _f(1.0, "largest aspiration pressure before giving up")
     slow_fraction: Quantity("", gt=0, le=1) = _f(0.8, "L_p/R_p past which the ramp slows down (quasi-static P_c)")
     slow_factor: Quantity("", gt=0, le=1) = _f(0.2, "ramp-rate factor once L_p > slow_fraction·R_p (1 = the paper's single ramp)")

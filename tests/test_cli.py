@@ -190,3 +190,13 @@ def test_ci_script_runs_the_readme_test_command(repo_root, tmp_path):
                              cwd=tmp_path, timeout=300)
         assert res.returncode == code, (args, res.stdout[-500:], res.stderr[-500:])
     assert "exit code 5" in res.stderr
+
+
+def test_human_summary_shows_units_only_with_values(tmp_path):
+    """A missing value prints n/a (not 'None kPa'), a count prints no unit '1'."""
+    from cellshell.cli import _human_summary
+
+    text = _human_summary({"status": "not_reached", "P_c": None, "steps": 10, "L_p": 1.5},
+                          {"P_c": "kPa", "steps": "1", "L_p": "um"}, tmp_path)
+    lines = text.splitlines()
+    assert "P_c: n/a" in lines and "steps: 10" in lines and "L_p: 1.5 µm" in lines
