@@ -172,6 +172,8 @@ def plot_ma(sweep_dir: str | Path, level: float | str | None = "250 Pa", field: 
             a.set_xscale("log")
         if vol.log[1]:
             a.set_yscale("log")
+        a.set_xlim(vals[0].min(), vals[0].max())       # the grid, not the cells' half-widths past it
+        a.set_ylim(vals[1].min(), vals[1].max())
     for a in axes.flat[len(ks):]:
         a.set_visible(False)
     for a in axes[-1]:

@@ -288,7 +288,7 @@ def register(app: typer.Typer) -> None:
 
     plot_app = _plot_group(app)
 
-    @plot_app.command("surface")
+    @plot_app.command("surface", short_help="Fig. 4b: the isosurface, grid points and DPA samples.")
     @_one_line
     def plot_surface_cmd(
         directory: Annotated[Path, typer.Argument(metavar="DIR", help="Grid sweep folder.")],
@@ -309,7 +309,7 @@ def register(app: typer.Typer) -> None:
         for p in paths:
             typer.echo(str(p))
 
-    @plot_app.command("ma")
+    @plot_app.command("ma", short_help="P_c slices over two axes with the level contour.")
     @_one_line
     def plot_ma_cmd(
         directory: Annotated[Path, typer.Argument(metavar="DIR", help="Grid sweep folder.")],

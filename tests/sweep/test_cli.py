@@ -275,3 +275,8 @@ def test_input_errors_are_one_line(case, finished, app):
     assert res.exit_code == 2, res.output
     assert text in res.output and res.output.strip().count("\n") == 0, res.output
     assert not list(tmp.glob("**/*.tmp")) and not (tmp / "bad" / "dpa").exists()
+
+
+def test_plot_help_keeps_whole_short_helps(app):
+    res = invoke(app, "plot", "--help")
+    assert res.exit_code == 0 and "Fig. 4b: the isosurface" in res.output, res.output
