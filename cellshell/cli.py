@@ -106,7 +106,7 @@ def _safe_name(name: str) -> str:
 
 
 def _write_outputs(out: Path, experiment: str, result: Any) -> None:
-    from cellshell.io import write_json, write_parquet
+    from cellshell.io import column_units, write_json, write_parquet
 
     write_json(result.summary(), out / "summary.json")
     units = dict(getattr(result, "units", {}) or {})
@@ -114,8 +114,8 @@ def _write_outputs(out: Path, experiment: str, result: Any) -> None:
         write_json(units, out / "units.json")
     meta = {"experiment": experiment, "cellshell_version": __version__}
     for name, df in (getattr(result, "tables", {}) or {}).items():
-        col_units = {str(c): units.get(f"{name}.{c}", units.get(str(c), "")) for c in df.columns}
-        write_parquet(df, out / f"{_safe_name(name)}.parquet", col_units, {**meta, "table": name})
+        write_parquet(df, out / f"{_safe_name(name)}.parquet", column_units(name, df.columns, units),
+                      {**meta, "table": name})
 
 
 def _human_summary(summary: dict[str, Any], units: dict[str, str], out: Path) -> str:

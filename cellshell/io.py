@@ -114,6 +114,12 @@ def read_pvd(path: str | Path) -> list[tuple[float, Path]]:
 # --------------------------------------------------------------------------------------------
 # tables
 
+def column_units(table: str, columns: Any, units: Mapping[str, str]) -> dict[str, str]:
+    """Unit of each column of an experiment's table ``table``: ``units["<table>.<column>"]``,
+    else ``units["<column>"]``, else ``""`` (the same for ``cellshell run`` and for sweeps)."""
+    return {str(c): str(units.get(f"{table}.{c}", units.get(str(c), ""))) for c in columns}
+
+
 def write_parquet(df: Any, path: str | Path, units: Mapping[str, str] | None = None,
                   metadata: Mapping[str, Any] | None = None) -> Path:
     """Write a DataFrame to Parquet with the unit of each column in the key-value metadata.
@@ -163,5 +169,5 @@ def write_json(obj: Any, path: str | Path) -> Path:
     return path
 
 
-__all__ = ["VTKSeries", "read_pvd", "write_parquet", "read_parquet_units", "write_json",
+__all__ = ["VTKSeries", "read_pvd", "column_units", "write_parquet", "read_parquet_units", "write_json",
            "UNITS_METADATA_KEY"]

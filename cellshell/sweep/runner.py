@@ -412,7 +412,7 @@ def make_row(point: Point, experiment: str, outcome: dict[str, Any],
     for k in KEY_PARAMS:
         v = get_dotted(point.config, k)
         if k not in params and isinstance(v, (int, float)) and not isinstance(v, bool):
-            params[k] = float(v)
+            params[k] = v                      # an int (mesh.vertices) stays an int
     row = {
         "key": point.key, "index": point.index, "repeat": point.repeat, "experiment": experiment,
         "status": Status(outcome["status"]).value, "message": outcome.get("message") or "",

@@ -25,10 +25,12 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pyarrow as pa
 import pyarrow.parquet as pq
 
 import cellshell
+from cellshell.io import column_units
 
 UNITS_KEY = b"cellshell.units"
 META_KEY = b"cellshell.meta"
@@ -104,8 +106,9 @@ def build_table(row: dict[str, Any], units: dict[str, str], meta: dict[str, Any]
         fields.append(pa.field(name, typ))
         data[name] = [row.get(name)]
     for name, v in row.get("params", {}).items():
-        fields.append(pa.field(name, pa.float64()))
-        data[name] = [None if v is None else float(v)]
+        whole = isinstance(v, (int, np.integer)) and not isinstance(v, (bool, np.bool_))
+        fields.append(pa.field(name, pa.int64() if whole else pa.float64()))   # mesh.vertices stays a count
+        data[name] = [None if v is None else (int(v) if whole else float(v))]
         taken.add(name)
     for name, v in row.get("values", {}).items():
         if name in taken:
@@ -202,7 +205,7 @@ class PartStore:
             try:
                 t = pa.Table.from_pandas(df, preserve_index=False)
                 t = t.replace_schema_metadata({**(t.schema.metadata or {}), UNITS_KEY: json.dumps(
-                    {c: units[c] for c in df.columns if c in units}, ensure_ascii=False).encode()})
+                    column_units(name, df.columns, units), ensure_ascii=False).encode()})
                 write_atomic(t, self.root / "tables" / key / f"{name}.parquet")
             except Exception:  # a curve that cannot be stored must not lose the row
                 pass
@@ -221,6 +224,10 @@ class PartStore:
         return out
 
 
+#: metadata of one part that describes that point only (not kept in a compacted table)
+PER_POINT_META = ("grid_index",)
+
+
 def concat_parts(tables: list[pa.Table]) -> pa.Table:
     """Parts with different output columns -> one table (missing columns null), units merged."""
     if not tables:
@@ -232,7 +239,7 @@ def concat_parts(tables: list[pa.Table]) -> pa.Table:
         units.update(table_units(t.schema))
         raw = (t.schema.metadata or {}).get(META_KEY)
         if raw:
-            meta.update(json.loads(raw))
+            meta.update({k: v for k, v in json.loads(raw).items() if k not in PER_POINT_META})
     stripped = [t.replace_schema_metadata(None) for t in tables]
     out = pa.concat_tables(stripped, promote_options="permissive")
     order = [n for n, _ in CORE_FIELDS] + [

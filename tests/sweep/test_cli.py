@@ -280,3 +280,24 @@ def test_input_errors_are_one_line(case, finished, app):
 def test_plot_help_keeps_whole_short_helps(app):
     res = invoke(app, "plot", "--help")
     assert res.exit_code == 0 and "Fig. 4b: the isosurface" in res.output, res.output
+
+
+def test_results_keep_counts_and_units(finished, tmp_path):
+    """results.parquet: mesh.vertices an integer, no one part's grid_index in the metadata; a
+    part's curve table has a unit for every column, as from cellshell run."""
+    import json
+
+    from cellshell.io import column_units, read_parquet_units
+    from cellshell.sweep.store import META_KEY, PartStore
+
+    _, out = finished
+    t = pq.read_table(out / "results.parquet")
+    assert t.schema.field("mesh.vertices").type == "int64"
+    assert "grid_index" not in json.loads(t.schema.metadata[META_KEY])
+    curve = pd.DataFrame({"t": [0.0, 0.1], "dP": [0.0, 0.01], "L_p": [0.0, 0.2], "flag": [1, 2]})
+    units = {"t": "s", "dP": "kPa", "L_p": "um"}
+    store = PartStore(tmp_path)
+    store.write({"key": "k", "index": 0, "repeat": 0, "experiment": "x", "status": "ok"}, units, {},
+                tables={"curve": curve})
+    assert read_parquet_units(tmp_path / "tables" / "k" / "curve.parquet") == column_units("curve", curve.columns, units)
+    assert column_units("curve", curve.columns, units) == {"t": "s", "dP": "kPa", "L_p": "um", "flag": ""}
