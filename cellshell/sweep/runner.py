@@ -96,6 +96,21 @@ class Task:
     guard: bool = True
     timeout: float | None = None
     log: str | None = None  # the guarded child's stdout/stderr go to this file (None: inherited)
+    owner: tuple[str, int] = field(default_factory=lambda: (socket.gethostname(), os.getpid()))
+
+
+def _owner_gone(owner: tuple[str, int]) -> bool:
+    """The sweep process that made the task has died (checked on its own host only)."""
+    host, pid = owner
+    if host != socket.gethostname():
+        return False
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return True
+    except PermissionError:
+        return False
+    return False
 
 
 def _outcome(status: str, message: str = "", **kw: Any) -> dict[str, Any]:
@@ -131,6 +146,9 @@ def _describe_exit(status: int) -> str:
     if os.WIFEXITED(status):
         return f"exited with code {os.WEXITSTATUS(status)}"
     return f"wait status {status}"
+
+
+OWNER_POLL = 1.0   # s between checks that the sweep process is alive (orphaned points stop)
 
 
 def run_guarded(task: Task) -> dict[str, Any]:
@@ -172,13 +190,18 @@ def run_guarded(task: Task) -> dict[str, Any]:
     os.close(w)
     chunks: list[bytes] = []
     deadline = None if not task.timeout else t0 + task.timeout
-    timed_out = False
+    timed_out = orphaned = False
     try:
         while True:
-            wait = None if deadline is None else max(0.0, deadline - time.perf_counter())
+            wait = OWNER_POLL if deadline is None else min(OWNER_POLL, max(0.0, deadline - time.perf_counter()))
             ready, _, _ = select.select([r], [], [], wait)
             if not ready:
-                timed_out = True
+                if deadline is not None and time.perf_counter() >= deadline:
+                    timed_out = True
+                elif _owner_gone(task.owner):          # the sweep was killed: stop its points
+                    orphaned = True
+                else:
+                    continue
                 os.kill(pid, signal.SIGKILL)
                 break
             chunk = os.read(r, 1 << 20)
@@ -189,6 +212,8 @@ def run_guarded(task: Task) -> dict[str, Any]:
         os.close(r)
         _, status = os.waitpid(pid, 0)
     wall = time.perf_counter() - t0
+    if orphaned:
+        return _outcome(Status.crashed.value, "the sweep process died; point stopped", wall_s=wall)
     if timed_out:
         return _outcome(Status.timeout.value, f"point killed after {task.timeout:g} s (point timeout)",
                         wall_s=wall)

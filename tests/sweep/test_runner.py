@@ -124,3 +124,25 @@ def test_unloadable_experiment_fails_fast(tmp_path, registry):
     with pytest.raises(SweepError, match="cannot load experiment 'toy'"):
         run_sweep(toy_sweep(), tmp_path, backend="serial", progress=False)
     assert not list(tmp_path.glob("parts/*.parquet"))
+
+
+def test_a_point_stops_when_its_sweep_process_is_gone():
+    """kill -9 of the sweep leaves its workers' points orphaned: a guarded point whose sweep
+    process no longer exists is killed within about a second, not run to its end."""
+    import os
+    import socket
+    import subprocess
+    import time
+
+    from cellshell.sweep.runner import OWNER_POLL, Task, run_guarded
+
+    dead = subprocess.Popen(["true"])
+    dead.wait()
+    task = Task("k", 0, "toy_ma", partial(toy_ma, sleep=30.0), {"cell": {"E_c": 15.0}}, guard=True,
+                owner=(socket.gethostname(), dead.pid))
+    t0 = time.perf_counter()
+    out = run_guarded(task)
+    assert out["status"] == "crashed" and "sweep process died" in out["message"]
+    assert time.perf_counter() - t0 < 5 * OWNER_POLL
+    alive = Task("k", 0, "toy_ma", partial(toy_ma, sleep=0.0), {}, owner=(socket.gethostname(), os.getpid()))
+    assert run_guarded(alive)["status"] != "crashed"
