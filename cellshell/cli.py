@@ -223,7 +223,7 @@ def config_show(
 
 @config_app.command("units")
 def config_units(
-    markdown: Annotated[bool, typer.Option("--markdown", help="Print the README reference table.")] = False,
+    markdown: Annotated[bool, typer.Option("--markdown", help="Print the config reference table (docs/config.md).")] = False,
 ) -> None:
     """List every config key with its canonical unit, default and meaning."""
     if markdown:

@@ -11,7 +11,7 @@ Entry points: :func:`load_config` (YAML file + ``"key=value"`` overrides), :func
 :func:`apply_overrides`, :func:`canonical_dict` (what a sweep point hashes), :func:`field_units`.
 Every failure is a :class:`ConfigError` with a one-line message naming the dotted field, the
 value given and what is expected. ``python -m cellshell.config --markdown`` prints the reference
-table of the README.
+table of docs/config.md.
 """
 
 from __future__ import annotations
@@ -305,7 +305,7 @@ def dump_yaml(cfg: Config, comments: bool = True) -> str:
 
 
 def markdown_table() -> str:
-    """The config reference table of the README (key, default, unit, meaning)."""
+    """The config reference table of docs/config.md (key, default, unit, meaning)."""
     out = ["| key | default | unit | meaning |", "|---|---|---|---|"]
     for d in describe_fields():
         default = "null" if d.default is None else _fmt_value(d.default).strip('"')
@@ -530,20 +530,21 @@ def canonical_dict(cfg: Config) -> dict[str, Any]:
     return _sorted(cfg.model_dump(mode="json"))
 
 
-README_TABLE_START = "<!-- config-table:start (python -m cellshell.config --markdown) -->"
-README_TABLE_END = "<!-- config-table:end -->"
+TABLE_START = "<!-- config-table:start (python -m cellshell.config --markdown) -->"
+TABLE_END = "<!-- config-table:end -->"
 
 
-def update_readme(path: str | Path) -> bool:
-    """Replace the config table between the README markers; True if the file changed."""
+def update_docs(path: str | Path) -> bool:
+    """Replace the config table between the markers of ``path`` (docs/config.md); True if the
+    file changed."""
     p = Path(path)
     text = p.read_text(encoding="utf-8")
     try:
-        head, rest = text.split(README_TABLE_START + "\n", 1)
-        _, tail = rest.split(README_TABLE_END, 1)
+        head, rest = text.split(TABLE_START + "\n", 1)
+        _, tail = rest.split(TABLE_END, 1)
     except ValueError:
         raise ConfigError(f"{p}: config-table markers not found") from None
-    new = head + README_TABLE_START + "\n" + markdown_table() + README_TABLE_END + tail
+    new = head + TABLE_START + "\n" + markdown_table() + TABLE_END + tail
     if new != text:
         p.write_text(new, encoding="utf-8")
     return new != text
@@ -557,10 +558,10 @@ def _main(argv: Sequence[str] | None = None) -> int:
     if args == ["--yaml"]:
         sys.stdout.write(dump_yaml(Config()))
         return 0
-    if len(args) == 2 and args[0] == "--update-readme":
-        print("updated" if update_readme(args[1]) else "up to date", args[1])
+    if len(args) == 2 and args[0] == "--update-docs":
+        print("updated" if update_docs(args[1]) else "up to date", args[1])
         return 0
-    sys.stderr.write("usage: python -m cellshell.config --markdown | --yaml | --update-readme README.md\n")
+    sys.stderr.write("usage: python -m cellshell.config --markdown | --yaml | --update-docs docs/config.md\n")
     return 2
 
 

@@ -234,12 +234,12 @@ def test_dump_yaml_round_trips_with_unit_comments(tmp_path):
     assert yaml.safe_load(text)["relax"]["v_tol"] == 1e-5  # a YAML float, not a string
 
 
-def test_markdown_table_lists_every_key_and_is_in_readme(repo_root):
+def test_markdown_table_lists_every_key_and_is_in_the_docs(repo_root):
     table = markdown_table()
     for key in field_units():
         assert f"`{key}`" in table
-    readme = (repo_root / "README.md").read_text(encoding="utf-8")
-    assert table in readme, "README config table is stale: python -m cellshell.config --update-readme README.md"
+    doc = (repo_root / "docs" / "config.md").read_text(encoding="utf-8")
+    assert table in doc, "docs/config.md table is stale: python -m cellshell.config --update-docs docs/config.md"
 
 
 # ----------------------------------------------------------------------------- shipped configs

@@ -13,54 +13,9 @@ over the nodes (Supporting Material):
   contact starts to give way) the ramp continues at ``dpa.slow_factor``·rate (default 1: the
   paper's single ramp). Reported: F_s nN, F̄_s = F_s/(πR̂w), κ = t_c·√(E_c/(R̂w)) (docs/design.md),
   R_c0, and the F–R_c history.
-  CG tolerance: ``solver.F_res`` = 0.05 pN in both phases, not the 5 pN of Tables S2–S3. The
-  warm-started PCG keeps a node's last velocity for as long as its force imbalance stays under
-  F_res (:mod:`cellshell.solver.pcg`). The pull per node, F/N_free, is ~10 pN at 642 vertices
-  and ~2.5 pN at 2562 just before rupture. At 5 pN a κ = 0.73 doublet (Table S2, 642
-  vertices) held at 6 nN crept apart and ruptured after 57 s; at 0.5 and 0.05 pN it held for
-  80 s with the same shape (contact area within 0.1 %).
-  Rate (measured at 642 vertices, Table S2, pull tolerance 0.5 pN): the ramp F_s exceeds the
-  quasi-static one by a viscous lag of the cortex, and it depends on rate·η_c. For κ = 0.73
-  at 5 pN, η_c doubled at half the rate gives the same F_s to 0.1 % (9.39 against 9.40 nN);
-  dividing the contact friction λ_n, λ_t by 4 does not change F_s.
-  - Thick cortex (κ = 9.8): F̄_s = 1.389, 1.346, 1.324 at 1, 0.5, 0.25 nN/s; halving at the
-    paper's rate changes it by 1.6 % (at 0.05 pN: 1.347 and 1.322, 1.9 %).
-  - Thin cortex (κ = 0.73): F̄_s = 2.37, 2.22, 2.11 at the same rates. Held forces bracket its
-    quasi-static value between F̄ = 1.78 (holds 60 s) and 2.04 (separates). So in the shell
-    regime the paper's 0.25 nN/s is not yet "much slower than the relaxation dynamics of the
-    cell"; ``dpa.slow_factor`` < 1 slows the last part of the ramp.
-  Regimes (0.05 pN). At 642 vertices (the tests; 0.25 nN/s):
-  - Stiff cortex (E_c = 300 kPa, κ = 31): F̄_s = 1.52 (1.51 at 2562). This is the
-    single-asperity value of the geometric MD law (1.53).
-  - κ = 9.8 (Table S2's thickest cortex): 1.32, between BWdG (1) and JKR (1.5). The paper's
-    region 1 (JKR–DMT) needs R_c ≪ t_c, but here R_c0 = 1.86 µm ≈ t_c = 2 µm. That is where
-    region 2 begins, in which the paper has F̄_s falling towards the BWdG value.
-  - κ = 0.73: 2.10; κ = 0.49: 1.98; κ = 0.73 with γ = 0.3 nN/µm: 1.90. Both thin doublets
-    stay on the first ring their front reaches (R_c0 = 2.74 µm; κ = 0.73 from 2 to 20 s of
-    adhesion, see :mod:`.adhere`), so at this resolution F̄_s cannot follow shell theory.
-  Fig. 3 at 2562 vertices (``configs/sweep_dpa_fig3.yaml``: Table S2, 0.5 nN/s, adhesion steady
-  over ``adhere.window`` = 20 s; R_c0 µm, F̄_s, shell theory Eq. 1):
-
-  =====  =====  =====  ======  =============
-  t_c    κ      R_c0   F̄_s     Eq. 1
-  =====  =====  =====  ======  =============
-  2.0    9.80   1.90   1.31    0.88
-  1.0    4.90   2.68   1.40    1.40
-  0.5    2.45   4.75   2.72    2.22
-  0.3    1.47   5.44   3.27    3.11
-  =====  =====  =====  ======  =============
-
-  - Region 3: from κ ≈ 5 down, F̄_s rises as κ falls and follows shell theory within 25 %.
-  - Region 4, t_c = 0.15 µm (κ = 0.73): the contact passes R̂ and is still spreading at 90 s
-    (R_c0 = 4.83 / 6.58 µm after 30 / 90 s, set with ``adhere.min_time``; F̄_s = 2.92 / 3.70,
-    below Eq. 1's 4.96). At t_c = 0.1 µm (κ = 0.49), after 90 s, R_c0 = 6.57 µm and F̄_s =
-    3.48: a plateau, not the rise of Eq. 1 (6.50), as the paper describes region 4.
-  - Tension: γ = 0.3 nN/µm holds the κ = 0.73 front on its first ring (R_c0 = 2.75 µm, steady)
-    and lowers F̄_s to 1.76.
-  - With the previous 2 s adhesion window the phase ended on the first plateau (R_c0 =
-    2.76 µm) and κ = 0.73 gave 1.74 at 0.25 nN/s: the shell regime seemed missing.
-  - At 10242 vertices the thin doublets spread faster (R_c = 4.27 µm at κ = 0.73 after 10 s,
-    against 3.47 µm at 2562); one run takes ~25 min of wall time with two sharing 2 cores.
+  ``solver.F_res`` is 0.05 pN in both phases, 100× below Tables S2–S3 (the warm-started PCG
+  keeps a velocity while the force imbalance stays under F_res, :mod:`cellshell.solver.pcg`).
+  Why, the rate dependence of F_s and the regimes measured so far: ``docs/validation.md`` (DPA).
   If F reaches ``dpa.F_max`` first the status is ``not_reached``.
 * ``dpa.mode = contact-radius`` (configuration B, Fig. 6): for each F in ``dpa.forces`` an
   independent run pulls with a constant F on the top ``dpa.top_fraction`` of nodes at either

@@ -9,20 +9,8 @@ solve returns the previous velocity untouched whenever Λ·v_prev − F is below
 node, so a velocity of up to F_res/λ survives in the modes with little friction λ. For the
 rigid motion of a cell that friction is the liquid drag alone, λ_l·A_i = 3η_l/(2R)·A_i per
 node (S20–S21): 7.4·10⁻⁵ nN·s/µm for Table S2 at 2562 vertices, so 5 pN hides velocities of
-up to ~70 µm/s. The doublet then behaves as if it had inertia. Measured (Table S2,
-t_c = 0.1 µm, 2562 vertices, free adhesion):
-- At 5 pN the centre distance oscillated between 18.5 and 20.4 µm, with a period of ~25 s.
-- At 0.5 pN it crept by 0.017 µm/s.
-- At 0.05 pN it crept by 0.001 µm/s.
-For Table 1 at w = 0.5 nN/µm (2562 vertices, 0.25 nN/s), (adhesion / pull tolerance) → (R_c0, F̄_s):
-- 5 / 0.5 pN → (2.46 µm, 1.79).
-- 0.5 / 0.5 pN → (2.06 µm, 1.60).
-- 0.05 / 0.05 pN → (2.06 µm, 1.61).
-- 0.005 / 0.5 pN → (2.06 µm, 1.59).
-At 5 pN the adhesion phase ended with nodes still moving at 13 µm/s; at 0.05 pN, at 0.007 µm/s.
-Cost (benchmarks/bench_doublet.py, 2×2562 vertices): at 0.05 pN the PCG takes 12 iterations,
-2.5 ms of a 6.4 ms step (0.2 ms at 5 pN). End to end, a Table 1 pull-off took 181 s against
-165 s at 0.5 pN.
+up to ~70 µm/s. The doublet then behaves as if it had inertia; measured: ``docs/validation.md``
+(CG tolerance).
 """
 
 from __future__ import annotations
