@@ -64,6 +64,21 @@ def _dpa_results(dpa_dir: Path | None, names: list[str]):
     return df
 
 
+def _check_dpa_on_samples(dpa, samples_p: Path, names: list[str], dpa_dir: Path) -> None:
+    """The DPA points must be samples of this surface (SweepError otherwise): an isosurface
+    redone at another level or seed leaves the old DPA folder behind, whose points lie elsewhere."""
+    import pandas as pd
+
+    s = pd.read_parquet(samples_p)[names].to_numpy(float)
+    d = dpa[names].to_numpy(float)
+    scale = np.maximum(np.abs(s).max(axis=0), 1e-300)
+    dist = np.abs(d[:, None, :] - s[None, :, :]) / scale
+    foreign = int((dist.max(axis=2).min(axis=1) > 1e-9).sum())
+    if foreign:
+        raise SweepError(f"{dpa_dir}: {foreign} of its {len(d)} DPA points are not samples of {samples_p} "
+                         "(the isosurface was made again?): run cellshell dpa on these samples into another --out")
+
+
 def plot_surface(sweep_dir: str | Path, surface: str | Path | None = None, dpa_dir: str | Path | None = None,
                  out: str | Path | None = None) -> list[Path]:
     """Fig. 4b from a grid sweep folder; returns the PNG and PDF paths.
@@ -101,6 +116,8 @@ def plot_surface(sweep_dir: str | Path, surface: str | Path | None = None, dpa_d
         ax.scatter(tr(0, G[0][~ok]), tr(1, G[1][~ok]), tr(2, G[2][~ok]), s=12, marker="x", c="red",
                    depthshade=False, label="no P_c (failed/not reached)")
     dpa = _dpa_results(dpa_dir, surf.names)
+    if dpa is not None and samples_p.is_file():
+        _check_dpa_on_samples(dpa, samples_p, surf.names, dpa_dir)
     if dpa is not None:
         d = dpa[dpa["status"] == "ok"]
         sc = ax.scatter(tr(0, d[surf.names[0]].to_numpy()), tr(1, d[surf.names[1]].to_numpy()),

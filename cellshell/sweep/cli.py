@@ -237,6 +237,9 @@ def register(app: typer.Typer) -> None:
             typer.echo(f"  no value at grid {tuple(idx)} ({where}): {st}")
         for name, p in paths.items():
             typer.echo(f"{name}: {p}")
+        if pts is not None and (target.parent / "dpa").is_dir():
+            typer.echo(f"warning: {target.parent / 'dpa'} holds DPA runs of the previous samples; run "
+                       "cellshell dpa on the new ones into another --out", err=True)
 
     @app.command("dpa")
     @_one_line

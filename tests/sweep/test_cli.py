@@ -301,3 +301,25 @@ def test_results_keep_counts_and_units(finished, tmp_path):
                 tables={"curve": curve})
     assert read_parquet_units(tmp_path / "tables" / "k" / "curve.parquet") == column_units("curve", curve.columns, units)
     assert column_units("curve", curve.columns, units) == {"t": "s", "dP": "kPa", "L_p": "um", "flag": ""}
+
+
+def test_dpa_of_old_samples_is_not_drawn_on_a_new_surface(tmp_path, app, registry):
+    """isosurface redone with other samples: a warning names the old DPA folder, a dpa run into
+    it is refused (another sweep) and plot surface refuses to mix the two."""
+    registry("toy_ma", toy_ma)
+    registry("dpa", toy_dpa)
+    (tmp_path / "sweep.yaml").write_text(SWEEP)
+    out = tmp_path / "ma"
+    assert invoke(app, "sweep", "toy_ma", tmp_path / "sweep.yaml", "--out", out, "--backend", "serial",
+                  "--no-progress").exit_code == 0
+    assert invoke(app, "isosurface", out, "--samples", "4").exit_code == 0
+    dpa = ["dpa", "--from-surface", out / "surface", "--config", CONFIGS / "dpa_quick.yaml", "--backend",
+           "serial", "--no-progress"]
+    assert invoke(app, *dpa).exit_code == 0
+    assert invoke(app, "plot", "surface", out).exit_code == 0
+    res = invoke(app, "isosurface", out, "--samples", "5", "--seed", "1")
+    assert res.exit_code == 0 and "holds DPA runs of the previous samples" in res.output
+    res = invoke(app, *dpa)
+    assert res.exit_code == 2 and "holds another sweep" in res.output
+    res = invoke(app, "plot", "surface", out)
+    assert res.exit_code == 2 and "are not samples of" in res.output, res.output
