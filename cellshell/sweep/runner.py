@@ -148,6 +148,7 @@ def _describe_exit(status: int) -> str:
     return f"wait status {status}"
 
 
+SCHEDULER_TIMEOUT = 10.0   # s to reach a dask scheduler given by --scheduler
 OWNER_POLL = 1.0   # s between checks that the sweep process is alive (orphaned points stop)
 
 
@@ -395,7 +396,10 @@ def _run_dask(tasks: Sequence[Task], jobs: int, on_done, scheduler: str | None =
             )
             client = Client(cluster)
         else:
-            client = Client(scheduler)
+            try:
+                client = Client(scheduler, timeout=SCHEDULER_TIMEOUT)
+            except (OSError, ValueError, TypeError) as e:
+                raise SweepError(f"--scheduler {scheduler}: cannot connect ({str(e).splitlines()[0]})") from None
         try:
             futures = {client.submit(execute, t, key=f"cellshell-point-{t.key}", pure=False): t for t in tasks}
             for f in as_completed(list(futures)):
@@ -603,6 +607,15 @@ def run_sweep(sweep: SweepConfig, out: str | Path, *, experiment: str | None = N
     backend = kwargs.get("backend", "local")
     if backend not in BACKENDS:                       # before the folder is made
         raise SweepError(f"unknown backend {backend!r}; expected one of {', '.join(BACKENDS)}")
+    if backend == "dask" and kwargs.get("scheduler"):
+        try:
+            from distributed.comm import parse_address, parse_host_port
+
+            parse_host_port(parse_address(kwargs["scheduler"])[1])
+        except ImportError:
+            pass
+        except (ValueError, TypeError) as e:
+            raise SweepError(f"--scheduler {kwargs['scheduler']}: cannot connect ({e})") from None
     grid = expand(sweep, overrides)
     out = Path(out)
     if out.exists() and not out.is_dir():

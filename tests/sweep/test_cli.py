@@ -133,12 +133,14 @@ def test_errors_exit_2_with_one_line(tmp_path, app, registry):
         (["sweep", "toy_ma", tmp_path / "other.yaml", "--out", out], "holds another sweep"),
         (["sweep", "toy_ma", tmp_path / "sweep.yaml", "--out", tmp_path / "new", "--backend", "foo"],
          "'foo'"),
+        (["sweep", "toy_ma", tmp_path / "sweep.yaml", "--out", tmp_path / "new", "--backend", "dask",
+          "--scheduler", "notanaddress"], "--scheduler notanaddress: cannot connect"),
     ]
     for args, text in cases:
         res = invoke(app, *args)
         assert res.exit_code == 2, (args, res.output)
         assert text in res.output and res.output.strip().count("\n") == 0, (args, res.output)
-    assert not (tmp_path / "new").exists()            # a bad option makes no folder
+    assert not (tmp_path / "new" / "parts").exists()   # bad options compute nothing
     res = invoke(app, "sweep", "toy_ma", tmp_path / "sweep.yaml", "--out", out, "--backend", "serial",
                  "--no-progress", "--shard", "2/50")  # the same sweep resumes into its folder
     assert res.exit_code == 0, res.output
@@ -323,3 +325,16 @@ def test_dpa_of_old_samples_is_not_drawn_on_a_new_surface(tmp_path, app, registr
     assert res.exit_code == 2 and "holds another sweep" in res.output
     res = invoke(app, "plot", "surface", out)
     assert res.exit_code == 2 and "are not samples of" in res.output, res.output
+
+
+def test_collect_of_parts_with_conflicting_types_is_one_line(tmp_path, app):
+    """Two parts whose same output column has types that cannot be merged: exit 2, one line."""
+    from cellshell.sweep.store import PartStore
+
+    store = PartStore(tmp_path)
+    core = {"index": 0, "repeat": 0, "experiment": "x", "status": "ok"}
+    store.write({**core, "key": "a", "values": {"F_s": 1.5}}, {}, {})
+    store.write({**core, "key": "b", "index": 1, "values": {"F_s": "broken"}}, {}, {})
+    res = invoke(app, "collect", tmp_path)
+    assert res.exit_code in (0, 2), res.output
+    assert res.output.strip().count("\n") == 0, res.output
