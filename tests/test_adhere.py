@@ -72,11 +72,16 @@ def test_default_window_does_not_take_a_plateau_of_the_front_for_a_steady_contac
     assert first_steady(AdhereConfig().window) > 13.0   # waits for the next ring to settle
 
 
+# s of adhesion: w/γ = 0.25 settles by 28 s; the steep contacts peak at 12 s and then recede
+# (docs/validation.md), so 12 s is their best state and keeps the fixture short
+LIQUID_MAX_TIME = {0.25: 30, 1.0: 12, 1.5: 12}
+
+
 def _liquid(ratio, g=0.4):
     cfg = load_config("configs/adhere_quick.yaml", [
         "cell.E_c=0.01", "cell.K=100", f"cell.gamma={g}", f"contact.w={ratio * g}", "solver.dt=0.5 ms",
         f"mesh.tangential_stiffness={g}",
-        "adhere.max_time=30", "adhere.window=10", "adhere.steady_rate=5e-4"])
+        f"adhere.max_time={LIQUID_MAX_TIME[ratio]}", "adhere.window=10", "adhere.steady_rate=5e-4"])
     v = run_experiment("adhere", cfg).values
     R, w = cfg.cell.R, cfg.contact.w
     return v["R_c_app"], float(R_c_truncated_spheres(R, w, g, v["h"])), float(R_c_truncated_spheres(R, w, g))
@@ -84,7 +89,7 @@ def _liquid(ratio, g=0.4):
 
 @pytest.fixture(scope="module")
 def liquid():
-    ratios = (0.25, 1.0, 1.5)
+    ratios = (0.25, 1.0, 1.5)                 # the longest first: two jobs finish together
     return dict(zip(ratios, Parallel(n_jobs=2)(delayed(_liquid)(r) for r in ratios)))
 
 
@@ -92,11 +97,11 @@ def liquid():
 @pytest.mark.parametrize("ratio", [
     0.25,
     pytest.param(1.0, marks=pytest.mark.xfail(strict=True, reason=(
-        "642 vertices: R_c_app = 0.951 of the truncated spheres at h = 0.9 µm (57.5° against 61.4°): "
-        "the front stops short; docs/validation.md"))),
+        "642 vertices: R_c_app = 0.951 of the truncated spheres at h = 0.9 µm when steady (57.5° against "
+        "61.3°; 56.3° at 12 s): the front stops short; docs/validation.md"))),
     pytest.param(1.5, marks=pytest.mark.xfail(strict=True, reason=(
-        "642 vertices: R_c_app = 0.849 of the truncated spheres at h = 0.9 µm (62° against 76°): "
-        "the steep front stops short; docs/validation.md"))),
+        "642 vertices: R_c_app = 0.849 of the truncated spheres at h = 0.9 µm (62.4° at 12 s, its peak, "
+        "against 76.5°): the steep front stops short; docs/validation.md"))),
 ])
 def test_liquid_doublet_reaches_truncated_spheres(liquid, ratio):
     """Two tension-only cells (E_c·t_c = 0.75 % of γ, bending negligible; their fluid meshes
