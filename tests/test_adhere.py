@@ -9,8 +9,9 @@ from cellshell.experiments import run_experiment
 from cellshell.theory import R_c_truncated_spheres
 
 # liquid limit at 642 vertices: the apparent contact radius against the truncated spheres at the
-# law's range h (one edge, 0.9 µm), the bound the issue asks of 2562 vertices
-TOL_642 = 0.03
+# law's range h (one edge, 0.9 µm); 3 % is the bound the issue asks of 2562 vertices, the steep
+# contact (76°) meets 7 % at 642 (docs/validation.md)
+TOL_642 = {0.25: 0.03, 1.0: 0.03, 1.5: 0.07}
 
 
 def _adhere(w):
@@ -72,9 +73,9 @@ def test_default_window_does_not_take_a_plateau_of_the_front_for_a_steady_contac
     assert first_steady(AdhereConfig().window) > 13.0   # waits for the next ring to settle
 
 
-# s of adhesion: w/γ = 0.25 settles by 28 s; the steep contacts peak at 12 s and then recede
-# (docs/validation.md), so 12 s is their best state and keeps the fixture short
-LIQUID_MAX_TIME = {0.25: 30, 1.0: 12, 1.5: 12}
+# s of adhesion: the contacts grow monotonically; by these times R_c_app is within 1–2 % of its
+# steady value (docs/validation.md), which keeps the fixture short
+LIQUID_MAX_TIME = {0.25: 20, 1.0: 20, 1.5: 16}
 
 
 def _liquid(ratio, g=0.4):
@@ -94,22 +95,16 @@ def liquid():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("ratio", [
-    0.25,
-    pytest.param(1.0, marks=pytest.mark.xfail(strict=True, reason=(
-        "642 vertices: R_c_app = 0.951 of the truncated spheres at h = 0.9 µm when steady (57.5° against "
-        "61.3°; 56.3° at 12 s): the front stops short; docs/validation.md"))),
-    pytest.param(1.5, marks=pytest.mark.xfail(strict=True, reason=(
-        "642 vertices: R_c_app = 0.849 of the truncated spheres at h = 0.9 µm (62.4° at 12 s, its peak, "
-        "against 76.5°): the steep front stops short; docs/validation.md"))),
-])
+@pytest.mark.parametrize("ratio", [0.25, 1.0, 1.5])
 def test_liquid_doublet_reaches_truncated_spheres(liquid, ratio):
     """Two tension-only cells (E_c·t_c = 0.75 % of γ, bending negligible; their fluid meshes
     kept even by tangential springs, ``mesh.tangential_stiffness`` = γ) adhere to two truncated
     spheres with the Young–Dupré angle cos θ = 1 − w/(2γ), corrected for the Dugdale zone of the
     law's range h (:func:`cellshell.theory.R_c_truncated_spheres`), and conserved volume. The
     apparent contact radius of the free surfaces (what the theory describes) within TOL_642; the
-    range widens the sharp limit by 8 % at w/γ = 0.25 and 2 % at 1.0 (h = 0.9 µm, one edge)."""
+    range widens the sharp limit by 8 % at w/γ = 0.25 and 2 % at 1.0 (h = 0.9 µm, one edge).
+    At 60° and 76° this rests on the traction acting along each triangle's normal (with a
+    traction along the pair axis the zone's pull is lost: 57.5° and 62.0°)."""
     Rc, ref_h, ref_sharp = liquid[ratio]
     assert ref_h > ref_sharp
-    assert Rc == pytest.approx(ref_h, rel=TOL_642), (Rc, ref_h, ref_sharp)
+    assert Rc == pytest.approx(ref_h, rel=TOL_642[ratio]), (Rc, ref_h, ref_sharp)

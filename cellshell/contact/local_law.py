@@ -8,10 +8,24 @@ triangles and the discs miss them: the contact front carries no adhesion. Here t
 at a point y of the polygon depends on the gap at y, so every pair feels the gap where it is.
 
 Gap. In the pair frame (normal n along the line of the curvature-sphere centres, as in S5–S6)
-the gap between the two rounded triangles at radius r from the line of centres is, to second
-order in r/R, g(r) = r²/(2R̂) − δ with δ the spheres' approach and R̂ = (κ_α + κ_β)⁻¹ (exact
-for spheres up to r⁴/R³). On a meshed sphere every pair shares one line of centres, so the
-pairs tile one axisymmetric field exactly.
+the gap at a point y of the plane ⊥ n is that of the rounded triangles themselves: the
+separation along n of the two flat triangles (affine in y) less each triangle's cap, the
+paraboloid of its sphere's curvature through its three vertices (:func:`gap_add_triangle`).
+The sum is a radial quadratic g(y) = |y − y*|²/(2R̂) − δ about a centre y* of its own
+(:func:`gap_finish`), R̂⁻¹ = Σ 2k ≈ κ_α + κ_β, so the closed forms below apply about y*. Why
+not the paraboloid about the line of centres: at the edge of a flattened contact the free
+triangles sit at r ≈ R sin θ from their spheres' line of centres, where that paraboloid is
+wrong by O(R(1 − cos θ)²). On a meshed sphere the gap is the exact one at the vertices, so the load converges
+to the law integrated over the exact sphere gap. Pairs with a triangle nearly edge-on along n
+(|n·n_f| < COS_MIN) are skipped: their gap along n is ill-posed.
+
+Forces (:func:`add_face_forces`): each triangle takes its traction along its own normal,
+n − ∇z per projected area (the gradient of ∫φ(g)dA for flat triangles; ∇z its slope in the
+pair frame). With a traction along n only, a sloping Dugdale zone pulls the free surface
+toward the plane instead of pulling the contact line outward. The balance of a tension-γ
+membrane in the zone is then γ dφ = σ0 cos φ ds, which gives cos θ = exp(−w/2γ) instead of
+Young–Dupré's 1 − w/2γ (61.8° instead of 75.5° at w/γ = 1.5). The forces of a pair do not sum
+to zero pair by pair; they balance over the tiling of a contact.
 
 Traction p(g) (> 0 repulsive), kPa:
 
@@ -38,7 +52,7 @@ Contact area: the region g < h/2 (g < 0 without adhesion; where the energy densi
 zone is half spent: the equivalent sharp contact line). Stiffness k = ∂p/∂δ (repulsion and
 ramp) is integrated too, for the linearly implicit contact of :mod:`.pairs`.
 
-All fields are radial about the line of centres, so area integrals reduce to edge integrals of
+All fields are radial about the gap field's centre y*, so area integrals reduce to edge integrals of
 the cumulative G(r) = ∫_0^r f s ds = R̂·H(g(r)), H(g) = ∫_{−δ}^{g} f dg' (closed forms below),
 split where g crosses −g_r, 0, h/2 and h − g_r/2, with 8-point Gauss–Legendre on each piece.
 """
@@ -125,12 +139,90 @@ def local_outer_radius(delta, R, h, g_r):
     return math.sqrt(u) if u > 0.0 else 0.0
 
 
+@njit
+def gap_add_triangle(coef, T, z, sign, k, L):
+    """Add one rounded triangle's surface to the gap field g(y) = K|y|² + B·y + C,
+    coef = [K, B_x, B_y, C] (y µm in the pair plane ⊥ n): sign × its flat triangle (projected
+    vertices T (3, 2), heights z (3,) along n, µm; sign +1 for the surface on the +n side, −1
+    for the other) less its cap k(ρ² − |y − c|²), zero on the projected circumcircle (c, ρ): with
+    k = κ/2 (κ 1/µm its sphere's curvature) the paraboloid of curvature κ through the three
+    vertices (:func:`cellshell.contact.pairs.face_sphere_into` caps k so that the cap stays
+    below the sphere's). L (3, 3): work array (the affine barycentric maps of T)."""
+    affine_bary(T, L)
+    coef[3] += sign * (L[0, 0] * z[0] + L[1, 0] * z[1] + L[2, 0] * z[2])
+    coef[1] += sign * (L[0, 1] * z[0] + L[1, 1] * z[1] + L[2, 1] * z[2])
+    coef[2] += sign * (L[0, 2] * z[0] + L[1, 2] * z[1] + L[2, 2] * z[2])
+    ux, uy = T[1, 0] - T[0, 0], T[1, 1] - T[0, 1]
+    vx, vy = T[2, 0] - T[0, 0], T[2, 1] - T[0, 1]
+    d = 2.0 * (ux * vy - uy * vx)
+    if d == 0.0:
+        return
+    uu = ux * ux + uy * uy
+    vv = vx * vx + vy * vy
+    ox = (vy * uu - uy * vv) / d
+    oy = (ux * vv - vx * uu) / d
+    cx, cy = T[0, 0] + ox, T[0, 1] + oy
+    coef[0] += k
+    coef[1] -= 2.0 * k * cx
+    coef[2] -= 2.0 * k * cy
+    coef[3] += k * (cx * cx + cy * cy - ox * ox - oy * oy)
+
+
+@njit
+def gap_add_paraboloid(coef, cx, cy, k, z0):
+    """Add k|y − c|² + z0 to the gap field coef (a sphere's surface about its apex c, k = 1/(2R),
+    or a plane at height z0 with k = 0)."""
+    coef[0] += k
+    coef[1] -= 2.0 * k * cx
+    coef[2] -= 2.0 * k * cy
+    coef[3] += k * (cx * cx + cy * cy) + z0
+
+
+@njit
+def gap_finish(coef):
+    """The gap field as the law's radial form g = |y − y*|²/(2R̂) − δ: returns (R̂, δ, y*_x, y*_y)
+    (K is floored at 1e-6/µm², a nearly flat field)."""
+    K = coef[0] if coef[0] > 1e-6 else 1e-6
+    yx = -0.5 * coef[1] / K
+    yy = -0.5 * coef[2] / K
+    return 0.5 / K, K * (yx * yx + yy * yy) - coef[3], yx, yy
+
+
+@njit
+def shift_polygon(P, nP, yx, yy):
+    """P[:nP] −= y* (coordinates about the centre of the gap field)."""
+    for i in range(nP):
+        P[i, 0] -= yx
+        P[i, 1] -= yy
+
+
+@njit
+def add_face_forces(F, tri, P, side, n, t1, t2, T, z, L):
+    """Forces (nN) of the local law on the vertices tri of one triangle of a pair, into F:
+    side·P_s·(n − ∇z), side −1 for the triangle on the −n side (pushed along −n by a repulsive
+    p), +1 for the other; P (3,) = ∫pλ_s dA, T (3, 2) its projected vertices, z (3,) their
+    heights along n (∇z the slope of the flat triangle); L (3, 3) work array.
+    The traction acts on the triangle along its own normal (n − ∇z per projected area, the
+    gradient of ∫φ(g)dA for a flat triangle): its in-plane part is the pull of a sloping
+    Dugdale zone on the contact line (w per unit length, Young–Dupré), which a traction along
+    n alone loses. The caps (:func:`gap_add_triangle`) enter the gap only. The pair forces
+    balance over a tiling of the contact (not pair by pair)."""
+    affine_bary(T, L)
+    gx = L[0, 1] * z[0] + L[1, 1] * z[1] + L[2, 1] * z[2]
+    gy = L[0, 2] * z[0] + L[1, 2] * z[1] + L[2, 2] * z[2]
+    for s in range(3):
+        i = tri[s]
+        for d in range(3):
+            F[i, d] += side * P[s] * (n[d] - gx * t1[d] - gy * t2[d])
+
+
+COS_MIN = 0.1         # pairs with a triangle closer to edge-on (|n·n_f| below) are skipped
 WORK = 64             # length of the caller-owned work array of integrate_local
 
 
 @njit
 def integrate_local(Q, nQ, delta, R, Rs, E, sig0, h, g_r, T1, T2, res, sign, wk):
-    """Integrate the local law about the origin (the line of centres) over the convex CCW
+    """Integrate the local law about the origin (the gap field's centre) over the convex CCW
     polygon Q[:nQ] (R = R̂ of the gap, Rs of the repulsion, µm); adds sign × the integrals
     into the slots of res (:mod:`.slots`):
     ∫pλ, ∫|p|λ, ∫_{g<h/2} λ for the triangles T1, T2 (3, 2), ∫p, the contact area, ∫∂p/∂δ.
@@ -222,4 +314,5 @@ def local_load(delta, R, E, w, h, ramp=RAMP):
     return 2.0 * math.pi * (out[0] + out[1])
 
 
-__all__ = ["RAMP", "MODE_LOCAL", "WORK", "local_traction", "integrate_local", "local_outer_radius", "local_load"]
+__all__ = ["RAMP", "MODE_LOCAL", "WORK", "COS_MIN", "add_face_forces", "gap_add_triangle", "gap_add_paraboloid", "gap_finish",
+           "shift_polygon", "local_traction", "integrate_local", "local_outer_radius", "local_load"]

@@ -4,7 +4,8 @@ The pair geometry (steps 1, 3, 5–7) is shared by the two contact laws (``md_mo
 ``contact.model``): the sphere model's MD discs about x_C (steps 2 and 4, the paper's S1–S6 as
 written; integrals in :mod:`.region`) and the local traction–separation law of
 :mod:`.local_law` (``md_mode="local"``), which replaces steps 2 and 4 and adds the implicit
-contact stiffness to step 7. :mod:`.law` dispatches between them.
+contact stiffness to step 7; it also takes its gap from the triangles themselves and each
+triangle's force along its own normal (steps 3 and 5). :mod:`.law` dispatches between them.
 
 For a candidate pair (α of body A, β of body B), with κ the triangle curvatures (clamped to
 ≥ ``kappa_min`` so that flat or concave triangles become large, nearly flat spheres):
@@ -18,9 +19,9 @@ For a candidate pair (α of body A, β of body B), with κ the triangle curvatur
    centres). Both triangles are projected on the plane through x_C normal to n (S6 projection),
    Q = proj α ∩ proj β (convex clipping). Cheap exact rejections come first, in this order:
    facing test, disjoint bounding discs (each triangle lies in the ball about its centroid
-   through its farthest vertex), empty Q, for the local law pairs beyond reach
-   (:func:`_beyond_reach`: the flat triangles' separation over Q less their cap heights
-   exceeds the range), then the MD state, then Q outside the disc r < c.
+   through its farthest vertex), empty Q, for the local law a triangle nearly edge-on along n,
+   then the MD state, then Q outside the disc r < c (for the local law: the smallest gap over
+   Q beyond the range, exact, its gap field being radial about its own centre).
    In a flattened doublet contact ~3/4 of the candidate pairs end at the bounding discs.
 4. p(r) of S1–S3 about x_C is integrated over Q exactly up to 8-point Gauss–Legendre on the
    polygon edges: for a radial p the area integrals ∫_Q p dA and ∫_Q p y dA reduce (divergence
@@ -41,6 +42,8 @@ For a candidate pair (α of body A, β of body B), with κ the triangle curvatur
    (Σ_i λ_i = 1 and Σ_i λ_i y_i = y reproduce the net force and the moment), = F·λ_i(x_P) with
    x_P the centre of pressure when F ≠ 0, and stays well defined when F → 0 (Hertz and
    Dugdale cancelling). Newton's third law and zero net torque hold to rounding (tested).
+   The local law replaces n by n − ∇z of each flat triangle (:func:`.local_law.add_face_forces`):
+   its pair forces balance over the tiling of a contact, not pair by pair.
 6. Contact area of the pair A^c = |Q ∩ {r < c}| (the interaction zone; includes the Dugdale ring
    and the separated regime). Per node: node_area_i += ∫_{Q∩c} λ_i dA (sums to A^c),
    node_normal_i += (∫_{Q∩c} λ_i dA)·(±n) (+n on α, −n on β: towards the other body).
@@ -65,13 +68,14 @@ import numpy as np
 from cellshell._numba import njit
 from cellshell.contact.geometry import MAXV, clip_convex_work
 from cellshell.contact.law import WORK, integrate_law, law_range
-from cellshell.contact.local_law import MODE_LOCAL
+from cellshell.contact.local_law import (COS_MIN, MODE_LOCAL, add_face_forces, gap_add_triangle, gap_finish,
+                                         shift_polygon)
 from cellshell.contact.maugis_dugdale import MODE_FULL, MODE_GEOMETRIC, STATE_NONE
 from cellshell.contact.polygon import affine_bary, ccw_copy, frame_into, project
 from cellshell.contact.region import quadrature_code
 from cellshell.contact.slots import ABS1, ABS2, AREA, AREA1, AREA2, LOAD, N_RES, P1, P2, STIFF
 
-N_SPHERE = 13   # columns of the per-face sphere table, see face_sphere_into
+N_SPHERE = 14   # columns of the per-face sphere table, see face_sphere_into
 @njit
 def friction_blocks(n, area, lam_n, lam_t, kdt, B):
     """B = A^c[λ_n nnᵀ + λ_t(I − nnᵀ)] + kdt·nnᵀ (S25; kdt = dt·∂P/∂δ ≥ 0 of the local law makes
@@ -85,10 +89,11 @@ def friction_blocks(n, area, lam_n, lam_t, kdt, B):
 
 @njit
 def face_sphere_into(x, faces, f, kappa, kappa_min, S):
-    """S[f] = [C (3), R, κ (clamped), n (3), centroid g (3), ρ, b] for face f (scalar code, no
+    """S[f] = [C (3), R, κ (clamped), n (3), centroid g (3), ρ, b, k] for face f (scalar code, no
     allocation); ρ = largest vertex distance from g, so the triangle lies in the ball (g, ρ);
-    b = R − √(R² − ρ_cc²) the height of the sphere's cap over the triangle (ρ_cc its
-    circumradius; b = R if R < ρ_cc)."""
+    k = min(κ/2, 3R/ℓ²) 1/µm the curvature of the local law's cap over the triangle
+    (:func:`cellshell.contact.local_law.gap_add_triangle`; ℓ its longest edge) and b = kℓ²/3 µm
+    a bound of that cap's height over the triangle in any projection (≤ R)."""
     i0, i1, i2 = faces[f, 0], faces[f, 1], faces[f, 2]
     ax, ay, az = x[i1, 0] - x[i0, 0], x[i1, 1] - x[i0, 1], x[i1, 2] - x[i0, 2]
     bx, by, bz = x[i2, 0] - x[i0, 0], x[i2, 1] - x[i0, 1], x[i2, 2] - x[i0, 2]
@@ -106,7 +111,10 @@ def face_sphere_into(x, faces, f, kappa, kappa_min, S):
     R = 1.0 / k
     rho2 = ox * ox + oy * oy + oz * oz
     h = math.sqrt(R * R - rho2) if R * R > rho2 else 0.0
-    S[f, 12] = R - h
+    ll = max(aa, bb, (bx - ax) ** 2 + (by - ay) ** 2 + (bz - az) ** 2)
+    kc = min(0.5 * k, 3.0 * R / ll)
+    S[f, 12] = kc * ll / 3.0
+    S[f, 13] = kc
     S[f, 0] = x[i0, 0] + ox - h * nx
     S[f, 1] = x[i0, 1] + oy - h * ny
     S[f, 2] = x[i0, 2] + oz - h * nz
@@ -131,9 +139,9 @@ def face_sphere_into(x, faces, f, kappa, kappa_min, S):
 
 @njit
 def cap_height_max(x, faces, kappa, kappa_min):
-    """Largest cap height b (µm) of the faces' curvature spheres (:func:`face_sphere_into`) over
-    their triangles; faces with NaN κ are skipped. A rounded triangle reaches b beyond its flat
-    one, so two of them interact up to h + 2·b_max apart."""
+    """Largest cap height bound b (µm) of the local law's rounded triangles
+    (:func:`face_sphere_into`); faces with NaN κ are skipped. A rounded triangle reaches at most
+    b beyond its flat one, so two of them interact up to h + 2·b_max apart."""
     S = np.empty((1, N_SPHERE))
     one = np.zeros(1)
     b = 0.0
@@ -145,35 +153,6 @@ def cap_height_max(x, faces, kappa, kappa_min):
         if S[0, 12] > b:
             b = S[0, 12]
     return b
-
-
-@njit
-def _beyond_reach(x, ta, tb, CA, n, T1, T2, Q, nQ, L1, L2, caps, rng):
-    """True if the rounded triangles ta, tb cannot be within rng (µm) of each other over Q.
-
-    Over Q (inside both projected triangles) the flat triangles are s(y) = z_β(y) − z_α(y)
-    apart along n (z the heights (x − C_A)·n, linear in y); each rounded triangle reaches at
-    most its cap height b/|n·n_f| beyond its flat one along n (``caps`` = the sum), so the
-    gap is ≥ min_Q s − caps, and s is linear: its minimum is at a vertex of Q. The local law's
-    gap r²/(2R̂) − δ about the line of centres is a good local model of that gap only where
-    the two spheres represent the triangles; two tilted triangles far apart can have deeply
-    intersecting spheres whose paraboloid reads an overlap the triangles do not have."""
-    affine_bary(T1, L1)
-    affine_bary(T2, L2)
-    smin = math.inf
-    for q in range(nQ):
-        yx, yy = Q[q, 0], Q[q, 1]
-        s = 0.0
-        for v in range(3):
-            za = ((x[ta[v], 0] - CA[0]) * n[0] + (x[ta[v], 1] - CA[1]) * n[1]
-                  + (x[ta[v], 2] - CA[2]) * n[2])
-            zb = ((x[tb[v], 0] - CA[0]) * n[0] + (x[tb[v], 1] - CA[1]) * n[1]
-                  + (x[tb[v], 2] - CA[2]) * n[2])
-            s += (L2[v, 0] + L2[v, 1] * yx + L2[v, 2] * yy) * zb
-            s -= (L1[v, 0] + L1[v, 1] * yx + L1[v, 2] * yy) * za
-        if s < smin:
-            smin = s
-    return smin - caps >= rng
 
 
 # ---------------------------------------------------------------- the pair kernel
@@ -206,6 +185,9 @@ def _cell_contact_kernel(x, faces, face_body, kappa, pairs, E_body, nu_body, w_m
     mu = np.empty(6)
     L1 = np.empty((3, 3))
     L2 = np.empty((3, 3))
+    gap = np.empty(4)
+    za = np.empty(3)
+    zb = np.empty(3)
     rng = law_range(mode, h0)
     n_active = 0
     for p in range(npairs):
@@ -257,12 +239,24 @@ def _cell_contact_kernel(x, faces, face_body, kappa, pairs, E_body, nu_body, w_m
         nQ = clip_convex_work(C1, 3, C2, 3, Q, W1, W2)
         if nQ < 3:
             continue
-        if mode == MODE_LOCAL and _beyond_reach(x, ta, tb, CA, n, T1, T2, Q, nQ, L1, L2,
-                                                S[fa, 12] / (nx * S[fa, 5] + ny * S[fa, 6] + nz * S[fa, 7])
-                                                - S[fb, 12] / (nx * S[fb, 5] + ny * S[fb, 6] + nz * S[fb, 7]),
-                                                rng):
-            continue
         Rh = 1.0 / (S[fa, 4] + S[fb, 4])
+        if mode == MODE_LOCAL:
+            if (nx * S[fa, 5] + ny * S[fa, 6] + nz * S[fa, 7] < COS_MIN
+                    or -(nx * S[fb, 5] + ny * S[fb, 6] + nz * S[fb, 7]) < COS_MIN):
+                continue                 # nearly edge-on along n: its gap along n is ill-posed
+            # the gap of the rounded triangles themselves (flat triangle + cap, along n)
+            for v in range(3):
+                za[v] = ((x[ta[v], 0] - CA[0]) * nx + (x[ta[v], 1] - CA[1]) * ny
+                         + (x[ta[v], 2] - CA[2]) * nz)
+                zb[v] = ((x[tb[v], 0] - CA[0]) * nx + (x[tb[v], 1] - CA[1]) * ny
+                         + (x[tb[v], 2] - CA[2]) * nz)
+            gap[:] = 0.0
+            gap_add_triangle(gap, T1, za, -1.0, S[fa, 13], L1)
+            gap_add_triangle(gap, T2, zb, 1.0, S[fb, 13], L2)
+            Rh, delta, sx, sy = gap_finish(gap)
+            shift_polygon(Q, nQ, sx, sy)
+            shift_polygon(T1, 3, sx, sy)
+            shift_polygon(T2, 3, sx, sy)
         Eh = 1.0 / ((1.0 - nu_body[A] ** 2) / E_body[A] + (1.0 - nu_body[Bb] ** 2) / E_body[Bb])
         res[:] = 0.0
         Rs = 1.0 / (max(S[fa, 4], kappa_rep) + max(S[fb, 4], kappa_rep))
@@ -279,16 +273,6 @@ def _cell_contact_kernel(x, faces, face_body, kappa, pairs, E_body, nu_body, w_m
         pair_out[p, 3] = c
         pair_out[p, 4] = res[LOAD]
         pair_out[p, 5] = area
-        for s in range(3):
-            i = ta[s]
-            k = tb[s]
-            for dd in range(3):
-                F[i, dd] -= res[P1 + s] * n[dd]
-                F[k, dd] += res[P2 + s] * n[dd]
-                node_normal[i, dd] += res[AREA1 + s] * n[dd]
-                node_normal[k, dd] -= res[AREA2 + s] * n[dd]
-            node_area[i] += res[AREA1 + s]
-            node_area[k] += res[AREA2 + s]
         # friction weights μ (|p|-weighted barycentric), S24
         for s in range(3):
             m1 = res[ABS1 + s] if res[ABS1 + s] > 0.0 else 0.0
@@ -303,6 +287,20 @@ def _cell_contact_kernel(x, faces, face_body, kappa, pairs, E_body, nu_body, w_m
                 mu[3 + s] = max(res[AREA2 + s], 0.0)
             s1 = mu[0] + mu[1] + mu[2]
             s2 = mu[3] + mu[4] + mu[5]
+        if mode == MODE_LOCAL:
+            add_face_forces(F, ta, res[P1:P1 + 3], -1.0, n, t1, t2, T1, za, L1)
+            add_face_forces(F, tb, res[P2:P2 + 3], 1.0, n, t1, t2, T2, zb, L2)
+        for s in range(3):
+            i = ta[s]
+            k = tb[s]
+            for dd in range(3):
+                if mode != MODE_LOCAL:
+                    F[i, dd] -= res[P1 + s] * n[dd]
+                    F[k, dd] += res[P2 + s] * n[dd]
+                node_normal[i, dd] += res[AREA1 + s] * n[dd]
+                node_normal[k, dd] -= res[AREA2 + s] * n[dd]
+            node_area[i] += res[AREA1 + s]
+            node_area[k] += res[AREA2 + s]
         friction_blocks(n, area, lam_n, lam_t, dt_stiff * res[STIFF], B)
         q = 9 * n_active
         for s in range(3):

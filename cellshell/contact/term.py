@@ -21,6 +21,25 @@ def mean_edge_length(mesh) -> float:
     return float(np.linalg.norm(mesh.vertices[e[:, 1]] - mesh.vertices[e[:, 0]], axis=1).mean())
 
 
+def remove_rigid_residual(x, Fc) -> None:
+    """Remove in place the net force and torque of internal forces Fc (N, 3) nN at x (N, 3) µm:
+    Fc_i −= m_i(f + ω × (x_i − x̄)), m_i = |Fc_i|, with f and ω such that Σ Fc = 0 and
+    Σ (x_i − x̄) × Fc_i = 0. The local law's pair forces balance over the tiling of a contact,
+    not pair by pair (:func:`cellshell.contact.local_law.add_face_forces`); their residual
+    would drive the rigid and rolling modes of a doublet, which a liquid cortex does not resist."""
+    idx = np.flatnonzero(np.abs(Fc).sum(1) > 0.0)
+    if len(idx) < 3:
+        return
+    f, r = Fc[idx], x[idx]
+    m = np.linalg.norm(f, axis=1)
+    M = m.sum()
+    r = r - (m[:, None] * r).sum(0) / M
+    I = np.einsum("i,ij,ik->jk", m, r, r)
+    I = np.trace(I) * np.eye(3) - I
+    omega = np.linalg.lstsq(I, np.cross(r, f).sum(0), rcond=None)[0]
+    Fc[idx] -= m[:, None] * (f.sum(0) / M + np.cross(omega, r))
+
+
 class CellCellContact:
     """MD contact among ``cells`` (a list of :class:`cellshell.model.Cell` in one node array).
 
@@ -97,12 +116,16 @@ class CellCellContact:
         pairs, kappa = self.candidates(x)
         self.node_area = np.zeros(len(x))
         self.node_normal = np.zeros((len(x), 3))
+        Fc = np.zeros_like(F)
         self.stats = cell_contact(x, self.faces, self.face_body, kappa, pairs, self.E_body, self.nu_body,
-                                  self.w, self.h, self.lambda_n, self.lambda_t, F=F, fric=fb,
+                                  self.w, self.h, self.lambda_n, self.lambda_t, F=Fc, fric=fb,
                                   node_area=self.node_area, node_normal=self.node_normal,
                                   md_mode=self.md_mode, kappa_min=self.kappa_min,
                                   quadrature=self.quadrature, dt_stiff=self.dt_stiff,
                                   kappa_rep=self.kappa_rep)
+        if self.md_mode == "local":
+            remove_rigid_residual(x, Fc)
+        F += Fc
 
     def contact_area(self, cell) -> float:
         """A_c of one cell: the sum of its nodes' contact areas (µm²)."""

@@ -20,6 +20,10 @@ A rigid body has 1/E = 0, so Ê = E_cell/(1 − ν_cell²) (the composite of S2 
   The bead node receives −Σ f_i (Newton's third law); the torque about the bead centre is not
   represented (the bead is a point). Friction: pair blocks μ_i Λ^c between each node i and the
   bead node.
+
+With the local law (:mod:`.local_law`) the gap is that of the rounded triangle (flat triangle
+less its cap) to the plane or to the bead's paraboloid, and each triangle takes its traction
+along its own normal; the bead node gets minus the sum of its faces' forces.
 """
 
 from __future__ import annotations
@@ -31,7 +35,8 @@ import numpy as np
 from cellshell._numba import njit
 from cellshell.contact.geometry import MAXV, NGON, clip_convex, ngon
 from cellshell.contact.law import WORK, integrate_law, law_range
-from cellshell.contact.local_law import MODE_LOCAL
+from cellshell.contact.local_law import (COS_MIN, MODE_LOCAL, add_face_forces, gap_add_triangle, gap_finish,
+                                         shift_polygon)
 from cellshell.contact.maugis_dugdale import STATE_NONE
 from cellshell.contact.pairs import N_SPHERE, face_sphere_into, friction_blocks, md_mode_code
 from cellshell.contact.polygon import ccw_copy, frame, project
@@ -54,13 +59,36 @@ def _mu_from_res(res, mu):
 
 
 @njit
-def _apply_face(tri, res, n, sgn_normal, F, node_area, node_normal):
+def _apply_face(tri, res, n, sgn_normal, F, node_area, node_normal, local, t1, t2, T, z, L):
+    """Forces of one face on its wall (−∫pλ n, or the local law's :func:`add_face_forces`) and
+    its contact area and normal."""
+    if local:
+        add_face_forces(F, tri, res[P1:P1 + 3], -1.0, n, t1, t2, T, z, L)
     for s in range(3):
         i = tri[s]
         for d in range(3):
-            F[i, d] -= res[P1 + s] * n[d]
+            if not local:
+                F[i, d] -= res[P1 + s] * n[d]
             node_normal[i, d] += sgn_normal * res[AREA1 + s] * n[d]
         node_area[i] += res[AREA1 + s]
+
+
+@njit
+def _local_gap(x, tri, xc, n, T, z, k, zw, kw, coef, L):
+    """The local law's gap field of one rounded triangle (projected T about xc, heights z along
+    n filled here, cap curvature k) below a wall surface zw + kw|y|² (a plane: kw = 0; a sphere
+    about its apex at the origin: kw = 1/(2R_b)); shifts T to the field's centre. Returns
+    (R̂, δ, s_x, s_y), s the shift."""
+    for v in range(3):
+        z[v] = ((x[tri[v], 0] - xc[0]) * n[0] + (x[tri[v], 1] - xc[1]) * n[1]
+                + (x[tri[v], 2] - xc[2]) * n[2])
+    coef[:] = 0.0
+    gap_add_triangle(coef, T, z, -1.0, k, L)
+    coef[0] += kw
+    coef[3] += zw
+    Rg, dg, sx, sy = gap_finish(coef)
+    shift_polygon(T, 3, sx, sy)
+    return Rg, dg, sx, sy
 
 
 @njit
@@ -77,6 +105,10 @@ def _plane_kernel(x, faces, cand, kappa, face_E, face_nu, p0, nw, t1, t2, w_bg,
     mu = np.empty(3)
     S = np.empty((faces.shape[0], N_SPHERE))
     n = -nw
+    z = np.empty(3)
+    coef = np.empty(4)
+    L = np.empty((3, 3))
+    local = mode == MODE_LOCAL
     rng = law_range(mode, h0)
     for p in range(cand.shape[0]):
         f = cand[p]
@@ -94,7 +126,7 @@ def _plane_kernel(x, faces, cand, kappa, face_E, face_nu, p0, nw, t1, t2, w_bg,
         if delta <= -rng:                   # beyond the law's fixed range
             continue
         if mode == MODE_LOCAL:
-            # beyond reach (as pairs._beyond_reach): the lowest vertex height above the plane
+            # beyond reach: the lowest vertex height above the plane
             # less the cap height along nw bounds the rounded triangle's gap from below
             hmin = math.inf
             for s in range(3):
@@ -107,13 +139,18 @@ def _plane_kernel(x, faces, cand, kappa, face_E, face_nu, p0, nw, t1, t2, w_bg,
         Eh = face_E[f] / (1.0 - face_nu[f] ** 2)
         xc = CA - dist * nw
         project(x, tri, xc, t1, t2, T1)
+        sx = sy = 0.0
+        if local:
+            if -(S[f, 5] * nw[0] + S[f, 6] * nw[1] + S[f, 7] * nw[2]) < COS_MIN:
+                continue                    # nearly edge-on (local_law.COS_MIN)
+            RA, delta, sx, sy = _local_gap(x, tri, xc, n, T1, z, S[f, 13], 0.0, 0.0, coef, L)
         ccw_copy(T1, C1)
         res[:] = 0.0
         Rs = 1.0 / max(S[f, 4], kappa_rep)
         st = integrate_law(mode, quad, C1, 3, delta, RA, Rs, Eh, w_bg, h0, T1, T1, res, 1.0, wk)[0]
-        # patch origin offset in the x_C-centred frame
-        ou = (p0[0] - xc[0]) * t1[0] + (p0[1] - xc[1]) * t1[1] + (p0[2] - xc[2]) * t1[2]
-        ov = (p0[0] - xc[0]) * t2[0] + (p0[1] - xc[1]) * t2[1] + (p0[2] - xc[2]) * t2[2]
+        # patch origin offset in the x_C-centred frame (less the local law's shift)
+        ou = (p0[0] - xc[0]) * t1[0] + (p0[1] - xc[1]) * t1[1] + (p0[2] - xc[2]) * t1[2] - sx
+        ov = (p0[0] - xc[0]) * t2[0] + (p0[1] - xc[1]) * t2[1] + (p0[2] - xc[2]) * t2[2] - sy
         for k in range(ptype.shape[0]):
             if ptype[k] == 0:
                 Pp[0, 0] = ou + pgeom[k, 0]
@@ -140,8 +177,8 @@ def _plane_kernel(x, faces, cand, kappa, face_E, face_nu, p0, nw, t1, t2, w_bg,
         out[p, 1] = delta
         out[p, 2] = res[LOAD]
         out[p, 3] = area
-        _apply_face(tri, res, n, 1.0, F, node_area, node_normal)
         _mu_from_res(res, mu)
+        _apply_face(tri, res, n, 1.0, F, node_area, node_normal, local, t1, t2, T1, z, L)
         friction_blocks(n, area if area > 0.0 else 0.0, lam_n, lam_t, dt_stiff * res[STIFF], B)
         for s in range(3):
             d_blocks[3 * p + s] = mu[s] * B
@@ -159,6 +196,11 @@ def _bead_kernel(x, faces, cand, kappa, face_E, face_nu, b, Rb, Eb, nub, w, h0, 
     mu = np.empty(3)
     kb = 1.0 / Rb
     S = np.empty((faces.shape[0], N_SPHERE))
+    z = np.empty(3)
+    coef = np.empty(4)
+    L = np.empty((3, 3))
+    F0 = np.empty((3, 3))
+    local = mode == MODE_LOCAL
     inv_Eb = 0.0 if not math.isfinite(Eb) else (1.0 - nub * nub) / Eb
     rng = law_range(mode, h0)
     for p in range(cand.shape[0]):
@@ -186,6 +228,11 @@ def _bead_kernel(x, faces, cand, kappa, face_E, face_nu, b, Rb, Eb, nub, w, h0, 
         xc = CA + (RA - 0.5 * delta) * n
         t1, t2 = frame(n)
         project(x, tri, xc, t1, t2, T1)
+        if local:
+            if n[0] * S[f, 5] + n[1] * S[f, 6] + n[2] * S[f, 7] < COS_MIN:
+                continue                    # nearly edge-on (local_law.COS_MIN)
+            zw = d[0] * n[0] + d[1] * n[1] + d[2] * n[2] - (RA - 0.5 * delta) - Rb
+            Rh, delta, _, _ = _local_gap(x, tri, xc, n, T1, z, S[f, 13], zw, 0.5 * kb, coef, L)
         ccw_copy(T1, C1)
         res[:] = 0.0
         Rs = 1.0 / (max(kA, kappa_rep) + kb)
@@ -199,10 +246,14 @@ def _bead_kernel(x, faces, cand, kappa, face_E, face_nu, b, Rb, Eb, nub, w, h0, 
         out[p, 1] = delta
         out[p, 2] = res[LOAD]
         out[p, 3] = area
-        _apply_face(tri, res, n, 1.0, F, node_area, node_normal)
-        for dd in range(3):
-            F[b, dd] += res[LOAD] * n[dd]
         _mu_from_res(res, mu)
+        for s in range(3):
+            for dd in range(3):
+                F0[s, dd] = F[tri[s], dd]
+        _apply_face(tri, res, n, 1.0, F, node_area, node_normal, local, t1, t2, T1, z, L)
+        for s in range(3):                  # Newton's third law on the bead node
+            for dd in range(3):
+                F[b, dd] -= F[tri[s], dd] - F0[s, dd]
         friction_blocks(n, area, lam_n, lam_t, dt_stiff * res[STIFF], B)
         for s in range(3):
             fr_blocks[3 * p + s] = mu[s] * B

@@ -288,3 +288,32 @@ def plane_forces_naive(x, faces, kappa, E, nu, p0, nw, t1, t2, patches, w_bg, h0
         for s in range(3):
             F[tri[s]] += fi[s] * nw
     return F
+
+
+# ------------------------------------------------------------------ local law on exact gaps
+def exact_gap_load(gap, r_max, Rs, Eh, w, h):
+    """∫_0^{r_max} p(g(r)) 2πr dr (nN) of the local law for an axisymmetric gap g(r) (µm,
+    increasing in r; e.g. two spheres D − 2√(R² − r²), a sphere on a plane R − δ − √(R² − r²)),
+    repulsion radius Rs µm, Ê kPa, w nN/µm, range h µm: adaptive quadrature split where g
+    crosses the law's breakpoints (brentq)."""
+    from scipy.integrate import quad
+
+    from cellshell.contact.local_law import RAMP, local_traction
+
+    g_r = RAMP * h
+    sig0 = w / h
+    cuts = [brentq(lambda r, gb=gb: gap(r) - gb, 0.0, r_max)
+            for gb in ((0.0, -g_r, h - g_r / 2) if w > 0 else (0.0,)) if gap(0.0) < gb < gap(r_max)]
+    edges = [0.0] + sorted(cuts) + [r_max]
+    f = lambda r: local_traction(gap(r), Rs, Eh, sig0, h, g_r) * 2 * math.pi * r   # noqa: E731
+    return sum(quad(f, a, b, limit=200)[0] for a, b in zip(edges[:-1], edges[1:]) if b > a)
+
+
+def two_spheres_gap(R, delta):
+    """Gap (µm) along the line of centres at radius r of two spheres of radius R at approach δ."""
+    return lambda r: (2 * R - delta) - 2 * math.sqrt(max(R * R - r * r, 0.0))
+
+
+def sphere_plane_gap(R, delta):
+    """Gap (µm) at radius r between a sphere of radius R at approach δ and a plane."""
+    return lambda r: (R - delta) - math.sqrt(max(R * R - r * r, 0.0))

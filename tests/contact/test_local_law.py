@@ -1,8 +1,10 @@
 """The local contact law (contact.model = local): its analytic limits and its flat-contact energy.
 
-* Hertz: two meshed spheres without adhesion give (4/3)Ê√R̂·δ^{3/2} (every pair shares the
-  line of centres, so the pairs tile the axisymmetric field: exact to rounding).
-* DMT: with adhesion, two spheres in contact (δ ≥ g_r) give Hertz − 2πR̂w, and the largest
+* Hertz: two meshed spheres without adhesion give (4/3)Ê√R̂·δ^{3/2} within 3 %; the gap of the
+  rounded triangles is that of the mesh, so the load converges under refinement to the law
+  integrated over the exact sphere–sphere gap (2 % at 642 vertices, 0.3 % at 2562).
+* DMT: with adhesion, two spheres in contact (δ ≥ g_r) give Hertz − 2πR̂w (the paraboloid
+  limit, within 4 % up to δ/R = 0.06; the exact-gap integral within 1 %), and the largest
   pulling force is DMT's 2πR̂w.
 * Flat patch: two parallel triangulated sheets (random relative rotation and shift), pulled
   apart from their equilibrium, cost w per area within 2 % at the edge lengths of the 642,
@@ -17,6 +19,8 @@ import pytest
 from cellshell.contact import cell_contact, cell_contact_forces, find_pairs, triangle_curvature
 from cellshell.contact.local_law import RAMP, local_load, local_traction
 from cellshell.mesh import icosphere, random_rotation
+
+from . import naive
 
 E, NU = 1.0, 0.3
 EH = 1 / (2 * (1 - NU ** 2))
@@ -41,15 +45,22 @@ def _force_on_b(nv, R, delta, w, h):
     return F, na, st
 
 
-@pytest.mark.parametrize("nv", [642, 2562])
+def exact_gap_load(R, delta, w, h, Eh):
+    """The local law over the exact gap of two spheres of radius R (repulsion radius R/2)."""
+    return naive.exact_gap_load(naive.two_spheres_gap(R, delta), 0.999 * R, R / 2, Eh, w, h)
+
+
+@pytest.mark.parametrize("nv, tol, net", [(642, 0.02, 0.02), (2562, 0.003, 0.002)])
 @pytest.mark.parametrize("delta", [0.01, 0.05, 0.2])
-def test_hertz_between_meshed_spheres(nv, delta):
+def test_hertz_between_meshed_spheres(nv, tol, net, delta):
+    """... and the pair forces balance over the tiling: each triangle takes its traction along
+    its own normal, so the net force (the tiling's error) falls with the mesh."""
     R = 6.0
     F, na, st = _force_on_b(nv, R, delta, 0.0, 0.05)
     ref = 4 / 3 * EH * math.sqrt(R / 2) * delta ** 1.5
     assert F[na:, 2].sum() == pytest.approx(ref, rel=0.03)       # the issue's bound
-    assert F[na:, 2].sum() == pytest.approx(ref, rel=1e-9)       # the tiling is exact
-    np.testing.assert_allclose(F.sum(0), 0.0, atol=1e-12 * np.abs(F).sum())
+    assert F[na:, 2].sum() == pytest.approx(exact_gap_load(R, delta, 0.0, 0.05, EH), rel=tol)
+    assert np.abs(F.sum(0)).max() < net * np.abs(F).sum()
 
 
 @pytest.mark.parametrize("delta", [0.02, 0.1, 0.3])
@@ -58,13 +69,14 @@ def test_dmt_load_between_meshed_spheres(delta):
     F, na, st = _force_on_b(642, R, delta, w, h)
     Rh = R / 2
     ref = 4 / 3 * EH * math.sqrt(Rh) * delta ** 1.5 - 2 * math.pi * Rh * w
-    assert F[na:, 2].sum() == pytest.approx(ref, rel=1e-8)
+    assert F[na:, 2].sum() == pytest.approx(ref, rel=0.04)
+    assert F[na:, 2].sum() == pytest.approx(exact_gap_load(R, delta, w, h, EH), rel=0.01)
     assert local_load(delta, Rh, EH, w, h) == pytest.approx(ref, rel=1e-12)
-    # torque-free and Newton's third law
+    # the net force and torque of the pair forces are small (they balance over the tiling)
     x, faces, fb, _ = _spheres(642, R, delta)
-    np.testing.assert_allclose(F.sum(0), 0.0, atol=1e-12 * np.abs(F).sum())
+    assert np.abs(F.sum(0)).max() < 0.01 * np.abs(F).sum()
     torque = np.cross(x, F).sum(0)
-    assert np.abs(torque).max() < 1e-10 * np.abs(F).sum() * R
+    assert np.abs(torque).max() < 0.01 * np.abs(F).sum() * R
 
 
 def test_sphere_pull_off_is_dmt_from_soft_to_rigid():
@@ -92,17 +104,22 @@ def test_traction_law_stores_w_and_is_continuous():
 
 
 def test_stiffness_is_the_derivative_of_the_load():
-    """∫∂p/∂δ (the implicit contact stiffness) against a centred difference of the load. The
-    stiffness leaves out the negative part, the traction σ0 switching on along the outer circle
-    g = h − g_r/2 as δ grows: −σ0·2πR̂ for two whole spheres."""
+    """∫∂p/∂δ (the implicit contact stiffness) against a centred difference of the load: equal
+    without adhesion. With adhesion the stiffness leaves out the negative part, the traction σ0
+    switching on along the outer circle g = h − g_r/2 as δ grows: σ0 times the rate of the
+    adhesive area, 2πR̂ for paraboloids and a few % less on the exact sphere gap."""
     R, w, h = 5.0, 0.3, 0.05
     Rh, sig0 = R / 2, w / h
-    for delta in (0.0007, 0.03, 0.2):
-        k = sum(_stiff(642, R, delta, w, h))
-        e = 1e-7
-        dP = (_force_on_b(642, R, delta + e, w, h)[2].total_load
-              - _force_on_b(642, R, delta - e, w, h)[2].total_load) / (2 * e)
-        assert k - 2 * math.pi * Rh * sig0 == pytest.approx(dP, rel=1e-3, abs=1e-3 * k), delta
+    e = 1e-7
+    for ww in (0.0, w):
+        for delta in (0.0007, 0.03, 0.2):
+            k = sum(_stiff(642, R, delta, ww, h))
+            dP = (_force_on_b(642, R, delta + e, ww, h)[2].total_load
+                  - _force_on_b(642, R, delta - e, ww, h)[2].total_load) / (2 * e)
+            if ww == 0.0:
+                assert k == pytest.approx(dP, rel=1e-5), delta
+            else:
+                assert 0.95 <= (k - dP) / (2 * math.pi * Rh * sig0) <= 1.0, delta
 
 
 def _stiff(nv, R, delta, w, h):
@@ -174,7 +191,7 @@ def test_flat_patch_work_of_separation_is_w(ell):
 
 def _term_and_reference(x, cells, cfg, margin):
     """Forces of the CellCellContact term at x, and of the same law over pairs within margin µm."""
-    from cellshell.contact.term import CellCellContact
+    from cellshell.contact.term import CellCellContact, remove_rigid_residual
 
     term = CellCellContact.from_config(cells, cfg.contact, cfg.solver.dt)
     F = np.zeros_like(x)
@@ -184,6 +201,7 @@ def _term_and_reference(x, cells, cfg, margin):
     Fm, _ = cell_contact_forces(x, term.faces, term.face_body, kap, pairs, term.E_body, term.nu_body,
                                 term.w, term.h, md_mode="local", kappa_min=term.kappa_min,
                                 kappa_rep=term.kappa_rep)
+    remove_rigid_residual(x, Fm)              # as the term does
     return term, kap, F, Fm
 
 
@@ -224,11 +242,10 @@ def test_term_search_reaches_the_caps_of_the_rounded_triangles():
 
 
 def test_pairs_beyond_reach_carry_no_force():
-    """Two tilted triangles far apart can have deeply intersecting curvature spheres, whose
-    paraboloid gap reads an overlap the triangles do not have; the kernel drops every pair whose
-    flat separation less the caps exceeds the range. On two rough, flattened cells pressed
-    together the forces are then the same for a search within h + 2·b_max and within 3 µm
-    (before the cut, the 3 µm search changed one node's force by 9.7 nN)."""
+    """The gap is that of the rounded triangles, so pairs beyond the range carry no force
+    whatever their spheres do: on two rough, flattened cells pressed together the forces are the
+    same for a search within h + 2·b_max and within 3 µm (with the paraboloid about the line of
+    centres, the 3 µm search changed one node's force by 9.7 nN)."""
     from cellshell.config import load_config
     from cellshell.model import make_cell
 
@@ -245,5 +262,25 @@ def test_pairs_beyond_reach_carry_no_force():
     x = np.vstack(xs)
     term, kap, F, ref = _term_and_reference(x, [a, b], cfg, 3.0)
     scale = np.abs(ref).max()
-    assert scale > 0.1
+    assert 0.1 < scale < 10.0        # < 10 nN: a pair nearly edge-on along n (COS_MIN) gave 9.6e3
     np.testing.assert_allclose(F, ref, atol=1e-12 * scale)
+
+
+def test_term_removes_the_rigid_residual_of_the_contact_forces():
+    """The local law's pair forces balance over the tiling of a contact, not pair by pair; the
+    term removes their residual net force and torque (internal forces must not move or spin a
+    doublet) and leaves a balanced force field unchanged."""
+    from cellshell.contact.term import remove_rigid_residual
+
+    rng = np.random.default_rng(5)
+    x = rng.normal(size=(200, 3))
+    F = rng.normal(size=(200, 3))
+    F[::3] = 0.0                                    # nodes without contact force stay without
+    G = F.copy()
+    remove_rigid_residual(x, G)
+    assert np.abs(G.sum(0)).max() < 1e-12 * np.abs(G).sum()
+    assert np.abs(np.cross(x, G).sum(0)).max() < 1e-12 * np.abs(G).sum()
+    assert (G[::3] == 0.0).all()
+    H = G.copy()
+    remove_rigid_residual(x, H)
+    np.testing.assert_allclose(H, G, atol=1e-12 * np.abs(G).max())

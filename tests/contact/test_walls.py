@@ -169,28 +169,34 @@ def test_mesh_force_is_gradient_of_law_energy(w):
 
 @pytest.mark.parametrize("delta", [-0.02, 0.005, 0.05])
 def test_local_law_on_an_adhesive_plane_and_patch(delta):
-    """Local law (md_mode="local") on a rigid plane: the mesh sums to the closed-form load of
-    the sphere R̂ = R on a plane, Hertz − 2πR̂σ0∫s (:func:`local_load`); a patch with w_p on a
-    background w_bg covering the whole contact gives the load at w_p; Newton's third law for a
-    bead (the bead node gets −Σ f_i)."""
+    """Local law (md_mode="local") on a rigid plane: the mesh (2562 vertices) sums to the law
+    integrated over the exact sphere–plane gap within 0.3 % (and to the paraboloid's closed form
+    Hertz − 2πR̂σ0∫s of :func:`local_load` within 2 %); a patch with w_p on a background w_bg
+    covering the whole contact gives the load at w_p; a bead: the exact two-sphere gap within
+    0.5 %, and Newton's third law (the bead node gets −Σ f_i)."""
     from cellshell.contact.local_law import local_load
+
+    from . import naive
 
     E, nu, w, h = 1.0, 0.5, 0.3, 0.05
     Eh = E / (1 - nu ** 2)
     x, faces, kap = _sphere_above_plane(delta)
-    ref = local_load(delta, R, Eh, w, h)
     F = np.zeros_like(x)
     Plane([0, 0, 0], [0, 0, 1], w_background=w, h0=h, md_mode="local").add_contact(x, faces, kap, E, nu, F=F)
-    assert F[:, 2].sum() == pytest.approx(ref, rel=1e-8)
+    load = F[:, 2].sum()
+    assert load == pytest.approx(naive.exact_gap_load(naive.sphere_plane_gap(R, delta), 0.999 * R, R, Eh, w, h),
+                                 rel=3e-3)
+    assert load == pytest.approx(local_load(delta, R, Eh, w, h), rel=0.02)
     F = np.zeros_like(x)
     Plane([0, 0, 0], [0, 0, 1], patches=[{"disc": (0.0, 0.0, 3.0), "w": w}], w_background=0.1, h0=h,
           md_mode="local").add_contact(x, faces, kap, E, nu, F=F)
-    assert F[:, 2].sum() == pytest.approx(ref, rel=2e-3)     # 32-gon patch, contact radius ~1 µm
-    # a rigid bead of the same radius below the sphere: R̂ = R/2, the two-sphere closed form
+    assert F[:, 2].sum() == pytest.approx(load, rel=2e-3)     # 32-gon patch, contact radius ~1 µm
+    # a rigid bead of the same radius below the sphere: the gap of two spheres of radius R
     xb = np.vstack([x, [0.0, 0.0, -R]])
     F = np.zeros_like(xb)
     Bead(len(x), R, w=w, h0=h, md_mode="local").add_contact(xb, faces, kap, E, nu, F=F)
-    assert F[:-1, 2].sum() == pytest.approx(local_load(delta, R / 2, Eh, w, h), rel=1e-8)
+    assert F[:-1, 2].sum() == pytest.approx(
+        naive.exact_gap_load(naive.two_spheres_gap(R, delta), 0.999 * R, R / 2, Eh, w, h), rel=5e-3)
     np.testing.assert_allclose(F.sum(0), 0.0, atol=1e-12 * np.abs(F).sum())
 
 
