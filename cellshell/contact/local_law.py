@@ -15,8 +15,8 @@ The sum is a radial quadratic g(y) = |y − y*|²/(2R̂) − δ about a centre y
 (:func:`gap_finish`), R̂⁻¹ = Σ 2k ≈ κ_α + κ_β, so the closed forms below apply about y*. Why
 not the paraboloid about the line of centres: at the edge of a flattened contact the free
 triangles sit at r ≈ R sin θ from their spheres' line of centres, where that paraboloid is
-wrong by O(R(1 − cos θ)²). On a meshed sphere the gap is the exact one at the vertices, so the load converges
-to the law integrated over the exact sphere gap. Pairs with a triangle nearly edge-on along n
+wrong by O(R(1 − cos θ)²). On a meshed sphere the gap is the exact one at the vertices, so
+the load converges to the law integrated over the exact sphere gap. Pairs with a triangle nearly edge-on along n
 (|n·n_f| < COS_MIN) are skipped: their gap along n is ill-posed.
 
 Forces (:func:`add_face_forces`): each triangle takes its traction along its own normal,
@@ -314,5 +314,5 @@ def local_load(delta, R, E, w, h, ramp=RAMP):
     return 2.0 * math.pi * (out[0] + out[1])
 
 
-__all__ = ["RAMP", "MODE_LOCAL", "WORK", "COS_MIN", "add_face_forces", "gap_add_triangle", "gap_add_paraboloid", "gap_finish",
-           "shift_polygon", "local_traction", "integrate_local", "local_outer_radius", "local_load"]
+__all__ = ["RAMP", "MODE_LOCAL", "WORK", "COS_MIN", "add_face_forces", "gap_add_triangle", "gap_add_paraboloid",
+           "gap_finish", "shift_polygon", "local_traction", "integrate_local", "local_outer_radius", "local_load"]

@@ -35,8 +35,8 @@ import numpy as np
 from cellshell._numba import njit
 from cellshell.contact.geometry import MAXV, NGON, clip_convex, ngon
 from cellshell.contact.law import WORK, integrate_law, law_range
-from cellshell.contact.local_law import (COS_MIN, MODE_LOCAL, add_face_forces, gap_add_triangle, gap_finish,
-                                         shift_polygon)
+from cellshell.contact.local_law import (COS_MIN, MODE_LOCAL, add_face_forces, gap_add_paraboloid, gap_add_triangle,
+                                         gap_finish, shift_polygon)
 from cellshell.contact.maugis_dugdale import STATE_NONE
 from cellshell.contact.pairs import N_SPHERE, face_sphere_into, friction_blocks, md_mode_code
 from cellshell.contact.polygon import ccw_copy, frame, project
@@ -84,8 +84,7 @@ def _local_gap(x, tri, xc, n, T, z, k, zw, kw, coef, L):
                 + (x[tri[v], 2] - xc[2]) * n[2])
     coef[:] = 0.0
     gap_add_triangle(coef, T, z, -1.0, k, L)
-    coef[0] += kw
-    coef[3] += zw
+    gap_add_paraboloid(coef, 0.0, 0.0, kw, zw)
     Rg, dg, sx, sy = gap_finish(coef)
     shift_polygon(T, 3, sx, sy)
     return Rg, dg, sx, sy

@@ -203,8 +203,8 @@ def test_local_law_on_an_adhesive_plane_and_patch(delta):
 def test_local_law_plane_ignores_a_tilted_flat_triangle_beyond_reach():
     """A flat triangle (κ floored at 1e-3/µm, R = 1000 µm) tilted by 0.5 rad, 2 µm above an
     adhesive plane: its sphere dips ~120 µm below the plane, and the second-order gap about the
-    sphere's foot, r²/(2R) − δ at r = R·sin 0.5, is ≈ Rφ⁴/8 ≈ 8 µm short, so it reads an
-    overlap. The triangle is ≥ 2 µm above the plane, beyond h = 0.05 µm, so it must feel
+    sphere's foot, r²/(2R) − δ at r = R·sin 0.5, would be ≈ Rφ⁴/8 ≈ 8 µm short and read an
+    overlap (the law's gap is the triangle's own). The triangle is ≥ 2 µm above the plane, beyond h = 0.05 µm, so it must feel
     nothing; the same triangle lowered to 10 nm must adhere."""
     c, s = math.cos(0.5), math.sin(0.5)
     tri = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
