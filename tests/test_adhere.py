@@ -74,8 +74,9 @@ def test_default_window_does_not_take_a_plateau_of_the_front_for_a_steady_contac
 
 
 # s of adhesion: the contacts grow monotonically; by these times R_c_app is within 1–2 % of its
-# steady value (docs/validation.md), which keeps the fixture short
-LIQUID_MAX_TIME = {0.25: 20, 1.0: 20, 1.5: 16}
+# steady value (docs/validation.md), which keeps the fixture short (about 6.5 min on 2 cores).
+# At 14 s the steep contact reads 0.962 (0.941 at 12 s, 0.953 when steady)
+LIQUID_MAX_TIME = {0.25: 20, 1.0: 20, 1.5: 14}
 
 
 def _liquid(ratio, g=0.4):
