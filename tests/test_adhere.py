@@ -73,9 +73,9 @@ def test_default_window_does_not_take_a_plateau_of_the_front_for_a_steady_contac
     assert first_steady(AdhereConfig().window) > 13.0   # waits for the next ring to settle
 
 
-# s of adhesion: the contacts grow monotonically; by these times R_c_app is within 1–2 % of its
-# steady value (docs/validation.md), which keeps the fixture short (about 6.5 min on 2 cores).
-# At 14 s the steep contact reads 0.962 (0.941 at 12 s, 0.953 when steady)
+# s of adhesion, short of steady to keep the fixture short (about 6.5 min on 2 cores). The
+# contacts grow monotonically: R_c_app / R_c(h) = 0.976 at 18 s (w/γ = 0.25, steady 1.000),
+# 0.974 at 16 s (1.0, steady 1.015), 0.962 at 14 s (1.5, steady 0.953); docs/validation.md
 LIQUID_MAX_TIME = {0.25: 20, 1.0: 20, 1.5: 14}
 
 
