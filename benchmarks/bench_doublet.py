@@ -18,7 +18,6 @@ import time
 import numpy as np
 
 from cellshell.config import load_config
-from cellshell.contact import cell_contact
 from cellshell.experiments.adhere import setup_doublet
 from cellshell.solver.friction import FrictionBuilder
 from cellshell.solver.integrate import Simulation, State
@@ -58,14 +57,8 @@ def main() -> None:
         t1 = clk()
         pairs, kappa = contact.candidates(x)
         t2 = t3 = clk()
-        contact.node_area = np.zeros(len(x))
-        contact.node_normal = np.zeros((len(x), 3))
-        s = cell_contact(x, contact.faces, contact.face_body, kappa, pairs, contact.E_body,
-                         contact.nu_body, contact.w, contact.h, contact.lambda_n, contact.lambda_t,
-                         F=F, fric=fb, node_area=contact.node_area, node_normal=contact.node_normal,
-                         md_mode=contact.md_mode, kappa_min=contact.kappa_min,
-                         quadrature=contact.quadrature, dt_stiff=contact.dt_stiff,
-                         kappa_rep=contact.kappa_rep)
+        contact.forces(x, F, fb, pairs, kappa)
+        s = contact.stats
         t4 = clk()
         L = fb.build()
         t5 = clk()

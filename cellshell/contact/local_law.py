@@ -147,25 +147,28 @@ def gap_add_triangle(coef, T, z, sign, k, L):
     for the other) less its cap k(ρ² − |y − c|²), zero on the projected circumcircle (c, ρ): with
     k = κ/2 (κ 1/µm its sphere's curvature) the paraboloid of curvature κ through the three
     vertices (:func:`cellshell.contact.pairs.face_sphere_into` caps k so that the cap stays
-    below the sphere's). L (3, 3): work array (the affine barycentric maps of T)."""
+    below the sphere's). L (3, 3): work array (the affine barycentric maps of T). Returns the
+    flat triangle's slope ∇z = (g_x, g_y)."""
     affine_bary(T, L)
+    gx = L[0, 1] * z[0] + L[1, 1] * z[1] + L[2, 1] * z[2]
+    gy = L[0, 2] * z[0] + L[1, 2] * z[1] + L[2, 2] * z[2]
     coef[3] += sign * (L[0, 0] * z[0] + L[1, 0] * z[1] + L[2, 0] * z[2])
-    coef[1] += sign * (L[0, 1] * z[0] + L[1, 1] * z[1] + L[2, 1] * z[2])
-    coef[2] += sign * (L[0, 2] * z[0] + L[1, 2] * z[1] + L[2, 2] * z[2])
+    coef[1] += sign * gx
+    coef[2] += sign * gy
     ux, uy = T[1, 0] - T[0, 0], T[1, 1] - T[0, 1]
     vx, vy = T[2, 0] - T[0, 0], T[2, 1] - T[0, 1]
     d = 2.0 * (ux * vy - uy * vx)
-    if d == 0.0:
-        return
-    uu = ux * ux + uy * uy
-    vv = vx * vx + vy * vy
-    ox = (vy * uu - uy * vv) / d
-    oy = (ux * vv - vx * uu) / d
-    cx, cy = T[0, 0] + ox, T[0, 1] + oy
-    coef[0] += k
-    coef[1] -= 2.0 * k * cx
-    coef[2] -= 2.0 * k * cy
-    coef[3] += k * (cx * cx + cy * cy - ox * ox - oy * oy)
+    if d != 0.0:
+        uu = ux * ux + uy * uy
+        vv = vx * vx + vy * vy
+        ox = (vy * uu - uy * vv) / d
+        oy = (ux * vv - vx * uu) / d
+        cx, cy = T[0, 0] + ox, T[0, 1] + oy
+        coef[0] += k
+        coef[1] -= 2.0 * k * cx
+        coef[2] -= 2.0 * k * cy
+        coef[3] += k * (cx * cx + cy * cy - ox * ox - oy * oy)
+    return gx, gy
 
 
 @njit
@@ -197,19 +200,16 @@ def shift_polygon(P, nP, yx, yy):
 
 
 @njit
-def add_face_forces(F, tri, P, side, n, t1, t2, T, z, L):
+def add_face_forces(F, tri, P, side, n, t1, t2, gx, gy):
     """Forces (nN) of the local law on the vertices tri of one triangle of a pair, into F:
     side·P_s·(n − ∇z), side −1 for the triangle on the −n side (pushed along −n by a repulsive
-    p), +1 for the other; P (3,) = ∫pλ_s dA, T (3, 2) its projected vertices, z (3,) their
-    heights along n (∇z the slope of the flat triangle); L (3, 3) work array.
+    p), +1 for the other; P (3,) = ∫pλ_s dA and ∇z = g_x t1 + g_y t2 the slope of the flat
+    triangle in the pair frame (from :func:`gap_add_triangle`).
     The traction acts on the triangle along its own normal (n − ∇z per projected area, the
     gradient of ∫φ(g)dA for a flat triangle): its in-plane part is the pull of a sloping
     Dugdale zone on the contact line (w per unit length, Young–Dupré), which a traction along
     n alone loses. The caps (:func:`gap_add_triangle`) enter the gap only. The pair forces
     balance over a tiling of the contact (not pair by pair)."""
-    affine_bary(T, L)
-    gx = L[0, 1] * z[0] + L[1, 1] * z[1] + L[2, 1] * z[2]
-    gy = L[0, 2] * z[0] + L[1, 2] * z[1] + L[2, 2] * z[2]
     for s in range(3):
         i = tri[s]
         for d in range(3):

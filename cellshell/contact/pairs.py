@@ -71,7 +71,7 @@ from cellshell.contact.law import WORK, integrate_law, law_range
 from cellshell.contact.local_law import (COS_MIN, MODE_LOCAL, add_face_forces, gap_add_triangle, gap_finish,
                                          shift_polygon)
 from cellshell.contact.maugis_dugdale import MODE_FULL, MODE_GEOMETRIC, STATE_NONE
-from cellshell.contact.polygon import affine_bary, ccw_copy, frame_into, project
+from cellshell.contact.polygon import ccw_copy, frame_into, heights_into, project
 from cellshell.contact.region import quadrature_code
 from cellshell.contact.slots import ABS1, ABS2, AREA, AREA1, AREA2, LOAD, N_RES, P1, P2, STIFF
 
@@ -188,6 +188,7 @@ def _cell_contact_kernel(x, faces, face_body, kappa, pairs, E_body, nu_body, w_m
     gap = np.empty(4)
     za = np.empty(3)
     zb = np.empty(3)
+    gax = gay = gbx = gby = 0.0
     rng = law_range(mode, h0)
     n_active = 0
     for p in range(npairs):
@@ -245,14 +246,11 @@ def _cell_contact_kernel(x, faces, face_body, kappa, pairs, E_body, nu_body, w_m
                     or -(nx * S[fb, 5] + ny * S[fb, 6] + nz * S[fb, 7]) < COS_MIN):
                 continue                 # nearly edge-on along n: its gap along n is ill-posed
             # the gap of the rounded triangles themselves (flat triangle + cap, along n)
-            for v in range(3):
-                za[v] = ((x[ta[v], 0] - CA[0]) * nx + (x[ta[v], 1] - CA[1]) * ny
-                         + (x[ta[v], 2] - CA[2]) * nz)
-                zb[v] = ((x[tb[v], 0] - CA[0]) * nx + (x[tb[v], 1] - CA[1]) * ny
-                         + (x[tb[v], 2] - CA[2]) * nz)
+            heights_into(x, ta, CA, n, za)
+            heights_into(x, tb, CA, n, zb)
             gap[:] = 0.0
-            gap_add_triangle(gap, T1, za, -1.0, S[fa, 13], L1)
-            gap_add_triangle(gap, T2, zb, 1.0, S[fb, 13], L2)
+            gax, gay = gap_add_triangle(gap, T1, za, -1.0, S[fa, 13], L1)
+            gbx, gby = gap_add_triangle(gap, T2, zb, 1.0, S[fb, 13], L2)
             Rh, delta, sx, sy = gap_finish(gap)
             shift_polygon(Q, nQ, sx, sy)
             shift_polygon(T1, 3, sx, sy)
@@ -288,8 +286,8 @@ def _cell_contact_kernel(x, faces, face_body, kappa, pairs, E_body, nu_body, w_m
             s1 = mu[0] + mu[1] + mu[2]
             s2 = mu[3] + mu[4] + mu[5]
         if mode == MODE_LOCAL:
-            add_face_forces(F, ta, res[P1:P1 + 3], -1.0, n, t1, t2, T1, za, L1)
-            add_face_forces(F, tb, res[P2:P2 + 3], 1.0, n, t1, t2, T2, zb, L2)
+            add_face_forces(F, ta, res[P1:P1 + 3], -1.0, n, t1, t2, gax, gay)
+            add_face_forces(F, tb, res[P2:P2 + 3], 1.0, n, t1, t2, gbx, gby)
         for s in range(3):
             i = ta[s]
             k = tb[s]

@@ -66,6 +66,14 @@ def project(x, tri, xc, t1, t2, T):
 
 
 @njit
+def heights_into(x, tri, xc, n, z):
+    """z[s] = (x[tri[s]] − xc)·n: the heights of a triangle's vertices along n (µm)."""
+    for s in range(3):
+        z[s] = ((x[tri[s], 0] - xc[0]) * n[0] + (x[tri[s], 1] - xc[1]) * n[1]
+                + (x[tri[s], 2] - xc[2]) * n[2])
+
+
+@njit
 def outside_disc(T, nT, r):
     """True if the bounding box of the 2D polygon T[:nT] lies outside the disc of radius r."""
     lox = hix = T[0, 0]

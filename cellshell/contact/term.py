@@ -113,7 +113,11 @@ class CellCellContact:
         return pairs, triangle_curvature(x, self.faces, only=pairs)
 
     def add(self, x, F, fb, t) -> None:
-        pairs, kappa = self.candidates(x)
+        self.forces(x, F, fb, *self.candidates(x))
+
+    def forces(self, x, F, fb, pairs, kappa) -> None:
+        """Contact forces (nN) of the candidate pairs into F, friction blocks into fb, node areas
+        and normals onto the term."""
         self.node_area = np.zeros(len(x))
         self.node_normal = np.zeros((len(x), 3))
         Fc = np.zeros_like(F)

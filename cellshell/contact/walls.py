@@ -39,7 +39,7 @@ from cellshell.contact.local_law import (COS_MIN, MODE_LOCAL, add_face_forces, g
                                          gap_finish, shift_polygon)
 from cellshell.contact.maugis_dugdale import STATE_NONE
 from cellshell.contact.pairs import N_SPHERE, face_sphere_into, friction_blocks, md_mode_code
-from cellshell.contact.polygon import ccw_copy, frame, project
+from cellshell.contact.polygon import ccw_copy, frame, heights_into, project
 from cellshell.contact.region import quadrature_code
 from cellshell.contact.slots import ABS1, AREA, AREA1, LOAD, N_RES, P1, STIFF
 
@@ -59,11 +59,11 @@ def _mu_from_res(res, mu):
 
 
 @njit
-def _apply_face(tri, res, n, sgn_normal, F, node_area, node_normal, local, t1, t2, T, z, L):
-    """Forces of one face on its wall (−∫pλ n, or the local law's :func:`add_face_forces`) and
-    its contact area and normal."""
+def _apply_face(tri, res, n, sgn_normal, F, node_area, node_normal, local, t1, t2, gx, gy):
+    """Forces of one face on its wall (−∫pλ n, or the local law's :func:`add_face_forces` with
+    the flat triangle's slope (gx, gy)) and its contact area and normal."""
     if local:
-        add_face_forces(F, tri, res[P1:P1 + 3], -1.0, n, t1, t2, T, z, L)
+        add_face_forces(F, tri, res[P1:P1 + 3], -1.0, n, t1, t2, gx, gy)
     for s in range(3):
         i = tri[s]
         for d in range(3):
@@ -78,16 +78,14 @@ def _local_gap(x, tri, xc, n, T, z, k, zw, kw, coef, L):
     """The local law's gap field of one rounded triangle (projected T about xc, heights z along
     n filled here, cap curvature k) below a wall surface zw + kw|y|² (a plane: kw = 0; a sphere
     about its apex at the origin: kw = 1/(2R_b)); shifts T to the field's centre. Returns
-    (R̂, δ, s_x, s_y), s the shift."""
-    for v in range(3):
-        z[v] = ((x[tri[v], 0] - xc[0]) * n[0] + (x[tri[v], 1] - xc[1]) * n[1]
-                + (x[tri[v], 2] - xc[2]) * n[2])
+    (R̂, δ, s_x, s_y, g_x, g_y): s the shift, g the flat triangle's slope."""
+    heights_into(x, tri, xc, n, z)
     coef[:] = 0.0
-    gap_add_triangle(coef, T, z, -1.0, k, L)
+    gx, gy = gap_add_triangle(coef, T, z, -1.0, k, L)
     gap_add_paraboloid(coef, 0.0, 0.0, kw, zw)
     Rg, dg, sx, sy = gap_finish(coef)
     shift_polygon(T, 3, sx, sy)
-    return Rg, dg, sx, sy
+    return Rg, dg, sx, sy, gx, gy
 
 
 @njit
@@ -138,11 +136,11 @@ def _plane_kernel(x, faces, cand, kappa, face_E, face_nu, p0, nw, t1, t2, w_bg,
         Eh = face_E[f] / (1.0 - face_nu[f] ** 2)
         xc = CA - dist * nw
         project(x, tri, xc, t1, t2, T1)
-        sx = sy = 0.0
+        sx = sy = gx = gy = 0.0
         if local:
             if -(S[f, 5] * nw[0] + S[f, 6] * nw[1] + S[f, 7] * nw[2]) < COS_MIN:
                 continue                    # nearly edge-on (local_law.COS_MIN)
-            RA, delta, sx, sy = _local_gap(x, tri, xc, n, T1, z, S[f, 13], 0.0, 0.0, coef, L)
+            RA, delta, sx, sy, gx, gy = _local_gap(x, tri, xc, n, T1, z, S[f, 13], 0.0, 0.0, coef, L)
         ccw_copy(T1, C1)
         res[:] = 0.0
         Rs = 1.0 / max(S[f, 4], kappa_rep)
@@ -177,7 +175,7 @@ def _plane_kernel(x, faces, cand, kappa, face_E, face_nu, p0, nw, t1, t2, w_bg,
         out[p, 2] = res[LOAD]
         out[p, 3] = area
         _mu_from_res(res, mu)
-        _apply_face(tri, res, n, 1.0, F, node_area, node_normal, local, t1, t2, T1, z, L)
+        _apply_face(tri, res, n, 1.0, F, node_area, node_normal, local, t1, t2, gx, gy)
         friction_blocks(n, area if area > 0.0 else 0.0, lam_n, lam_t, dt_stiff * res[STIFF], B)
         for s in range(3):
             d_blocks[3 * p + s] = mu[s] * B
@@ -227,11 +225,12 @@ def _bead_kernel(x, faces, cand, kappa, face_E, face_nu, b, Rb, Eb, nub, w, h0, 
         xc = CA + (RA - 0.5 * delta) * n
         t1, t2 = frame(n)
         project(x, tri, xc, t1, t2, T1)
+        gx = gy = 0.0
         if local:
             if n[0] * S[f, 5] + n[1] * S[f, 6] + n[2] * S[f, 7] < COS_MIN:
                 continue                    # nearly edge-on (local_law.COS_MIN)
             zw = d[0] * n[0] + d[1] * n[1] + d[2] * n[2] - (RA - 0.5 * delta) - Rb
-            Rh, delta, _, _ = _local_gap(x, tri, xc, n, T1, z, S[f, 13], zw, 0.5 * kb, coef, L)
+            Rh, delta, _, _, gx, gy = _local_gap(x, tri, xc, n, T1, z, S[f, 13], zw, 0.5 * kb, coef, L)
         ccw_copy(T1, C1)
         res[:] = 0.0
         Rs = 1.0 / (max(kA, kappa_rep) + kb)
@@ -249,7 +248,7 @@ def _bead_kernel(x, faces, cand, kappa, face_E, face_nu, b, Rb, Eb, nub, w, h0, 
         for s in range(3):
             for dd in range(3):
                 F0[s, dd] = F[tri[s], dd]
-        _apply_face(tri, res, n, 1.0, F, node_area, node_normal, local, t1, t2, T1, z, L)
+        _apply_face(tri, res, n, 1.0, F, node_area, node_normal, local, t1, t2, gx, gy)
         for s in range(3):                  # Newton's third law on the bead node
             for dd in range(3):
                 F[b, dd] -= F[tri[s], dd] - F0[s, dd]

@@ -284,3 +284,44 @@ def test_term_removes_the_rigid_residual_of_the_contact_forces():
     H = G.copy()
     remove_rigid_residual(x, H)
     np.testing.assert_allclose(H, G, atol=1e-12 * np.abs(G).max())
+
+
+# ---------------------------------------------------------------- the pull of a sloping zone
+
+def wedge_sheet(ell, beta, g0, L=8.0):
+    """Sheet A (facing −z) at height g0 for x ≤ 0, rising at angle beta beyond the kink line
+    x = 0; returns its nodes, faces and y-extent (µm)."""
+    xa, fa = flat_sheet(ell, L, False)
+    xa[:, 2] = g0 + np.maximum(xa[:, 0], 0.0) * math.tan(beta)
+    hrow = ell * math.sqrt(3) / 2
+    return xa, fa, int(L / hrow) * hrow
+
+
+def wedge_line_force(w, h, g0, Y):
+    """In-plane force (nN) of a Dugdale zone on its contact line: −∫p∇g dA = Y·∫p dg from g0
+    through the plateau p = −σ0 to its end h − g_r/2 (the w per length of Young–Dupré, less
+    the part of the plateau below g0)."""
+    return w / h * (h - RAMP * h / 2 - g0) * Y
+
+
+@pytest.mark.parametrize("ell", [0.3, 0.6])
+def test_sloping_zone_pulls_the_contact_line_with_its_line_force(ell):
+    """A wedge (sheet A at g0 inside the Dugdale plateau, tilted by β beyond a kink line) over a
+    flat sheet B: the traction along each triangle's normal gives the pair forces an in-plane
+    sum −∫p∇g dA, the zone's line force, for every edge length; along the pair axis alone it
+    would be zero. The pair frame (the curvature spheres' line of centres) tilts by β/2 over
+    the slope, which costs a factor ≈ cos(β/2)."""
+    w, h, g0 = 0.5, 0.4, 0.05
+    rng = np.random.default_rng(1)
+    xb, fb = flat_sheet(ell, 8.0 + 6 * ell, True, rng.uniform(0, 2 * np.pi), rng.uniform(-ell, ell, 2))
+    for beta, tol in ((math.radians(10), 0.01), (math.radians(20), 0.02)):
+        xa, fa, Y = wedge_sheet(ell, beta, g0)
+        x = np.vstack([xa, xb])
+        faces = np.vstack([fa, fb + len(xa)])
+        body = np.repeat(np.array([0, 1], np.int64), [len(fa), len(fb)])
+        F = np.zeros_like(x)
+        cell_contact(x, faces, body, triangle_curvature(x, faces), find_pairs(x, faces, body, h + 0.1),
+                     [100.0, 100.0], [1 / 3, 1 / 3], w, h, F=F, kappa_min=1e-3, kappa_rep=1 / 6, md_mode="local")
+        ref = wedge_line_force(w, h, g0, Y)
+        assert F[:, 0].sum() == pytest.approx(ref, rel=tol), math.degrees(beta)
+        assert abs(F[:, 1].sum()) < 3e-3 * ref       # the kink cuts the rows unevenly

@@ -218,3 +218,21 @@ def test_local_law_plane_ignores_a_tilted_flat_triangle_beyond_reach():
         out = plane.add_contact(x, faces, np.full(1, -1.0), 1.0, 0.3, F=F)
         assert (np.abs(F).max() > 0) == touches, (z0, F)
         assert bool(out[0, 0]) == touches
+
+
+@pytest.mark.parametrize("ell", [0.3, 0.6])
+def test_sloping_zone_on_a_plane_pulls_with_its_line_force(ell):
+    """Local law: a sheet at g0 above an adhesive plane, tilted by β beyond a kink line, feels
+    the in-plane force −∫p∇g dA of its Dugdale zone, σ0·(h − g_r/2 − g0) per length of the kink
+    line (the Young–Dupré pull of spreading), within 0.2 % at 10° and 20° and both edge lengths
+    (the plane's frame does not tilt)."""
+    from .test_local_law import wedge_line_force, wedge_sheet
+
+    w, h, g0 = 0.5, 0.4, 0.05
+    for beta in (math.radians(10), math.radians(20)):
+        xa, fa, Y = wedge_sheet(ell, beta, g0)
+        F = np.zeros_like(xa)
+        Plane([0, 0, 0], [0, 0, 1], w_background=w, h0=h, md_mode="local", kappa_rep=1 / 6).add_contact(
+            xa, fa, triangle_curvature(xa, fa), 100.0, 1 / 3, F=F)
+        assert F[:, 0].sum() == pytest.approx(wedge_line_force(w, h, g0, Y), rel=2e-3)
+        assert abs(F[:, 1].sum()) < 3e-3 * F[:, 0].sum()
