@@ -47,7 +47,7 @@ def _keys_epilog() -> str:
 app = typer.Typer(
     name="cellshell",
     help="Cells as triangulated elastic, contractile shells (Smeets et al. 2019): micropipette and "
-         "dual pipette aspiration. " + UNITS_HELP,
+         "dual pipette aspiration, compression between plates. " + UNITS_HELP,
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
@@ -135,12 +135,13 @@ def _human_summary(summary: dict[str, Any], units: dict[str, str], out: Path) ->
     return "\n".join(lines)
 
 
-EXPERIMENT_HELP = "relax | ma | adhere | dpa (or any registered experiment)."
+EXPERIMENT_HELP = "relax | ma | adhere | dpa | compress (or any registered experiment)."
 OUT_HELP = "Output folder (default results/<experiment>-<timestamp>)."
 JSON_HELP = "Print exactly one JSON object (the result summary) on stdout; logs go to stderr."
 VTK_HELP = "Write VTK frames (.vtu + .pvd for ParaView, lengths in µm); frame spacing: output.vtk_every (s)."
 MODE_HELP = "dpa only: pulloff | contact-radius (same as -s dpa.mode=...)."
-FORCES_HELP = "dpa only: pulling forces in nN, comma-separated, e.g. 0,1,2 (same as -s dpa.forces=...)."
+FORCES_HELP = ("dpa and compress: forces in nN, comma-separated, e.g. 0,1,2 (same as -s dpa.forces=... or "
+               "-s compress.forces=...; dpa: pulling, compress: on the top plate, positive compresses).")
 
 
 @app.command("run", epilog=_keys_epilog())
@@ -165,12 +166,14 @@ def run(
     if experiment not in experiments.REGISTRY:
         fail(f"unknown experiment {experiment!r}; known: {', '.join(sorted(experiments.REGISTRY))}")
     overrides = list(set_ or [])
-    if (mode is not None or forces is not None) and experiment != "dpa":
-        fail(f"--mode and --forces apply to the dpa experiment only (got experiment {experiment!r})")
+    if mode is not None and experiment != "dpa":
+        fail(f"--mode applies to the dpa experiment only (got experiment {experiment!r})")
+    if forces is not None and experiment not in ("dpa", "compress"):
+        fail(f"--forces applies to the dpa and compress experiments only (got experiment {experiment!r})")
     if mode is not None:
         overrides.append(f"dpa.mode={mode}")
     if forces is not None:
-        overrides.append(f"dpa.forces={forces}")
+        overrides.append(f"{experiment}.forces={forces}")
     cfg = _load(config, overrides)
 
     try:

@@ -209,6 +209,20 @@ class DPAConfig(_Section):
         1.0, "ramp-rate factor once A_c < slow_fraction·A_c0 (1 = the paper's single ramp)")
 
 
+class CompressConfig(_Section):
+    """Compression between two parallel rigid plates (Fig. S5): held forces on the top plate."""
+
+    forces: Annotated[list[Quantity("nN")], BeforeValidator(_split_list)] = _f(
+        [-1.0, -0.5, 0.0, 0.5, 1.0, 2.0, 4.0], "forces on the top plate, held in turn (positive compresses, negative pulls)")
+    w: Quantity("nN/um", ge=0) = _f(0.3, "cell-plate adhesion energy, both plates (Fig. S5: 0.3)")
+    rotations: int = Field(5, gt=0, description="random mesh orientations (seeds mesh.rotation_seed + k, or k)")
+    gap: Quantity("um", ge=0) = _f(0.02, "initial distance between the cell and each plate (< contact.h0)")
+    plate_drag: Quantity("nN*s/um", gt=0) = _f(1.0, "drag of the moving top plate")
+    v_tol: Quantity("um/s", gt=0) = _f(0.01, "equilibrium: every node (and the plate) slower than this")
+    min_hold: Quantity("s", ge=0) = _f(0.5, "hold each force at least this long")
+    hold_time: Quantity("s", gt=0) = _f(30.0, "hold each force at most this long (then not_reached)")
+
+
 class Config(_Section):
     """Everything a run needs; each section defaults to the S180 DPA set-up."""
 
@@ -222,6 +236,7 @@ class Config(_Section):
     ma: MAConfig = Field(default_factory=MAConfig)
     adhere: AdhereConfig = Field(default_factory=AdhereConfig)
     dpa: DPAConfig = Field(default_factory=DPAConfig)
+    compress: CompressConfig = Field(default_factory=CompressConfig)
 
     @model_validator(mode="after")
     def _cross_checks(self) -> Config:
@@ -237,6 +252,12 @@ class Config(_Section):
         if not self.contact.h0 < self.cell.R:
             raise ValueError(f"contact.h0 = {self.contact.h0:g} µm must be smaller than cell.R = "
                              f"{self.cell.R:g} µm (the adhesive range is a surface property)")
+        if not self.compress.gap < self.contact.h0:
+            raise ValueError(f"compress.gap = {self.compress.gap:g} µm must be smaller than contact.h0 = "
+                             f"{self.contact.h0:g} µm (the plates must start within the adhesive range)")
+        if not self.compress.forces:
+            raise ValueError("compress.forces is empty; give at least one force in nN on the top plate "
+                             "(e.g. compress.forces=[0, 1, 2] or --forces 0,1,2)")
         if self.dpa.mode == "contact-radius" and not self.dpa.forces:
             raise ValueError("dpa.forces is empty; contact-radius mode needs at least one pulling force "
                              "in nN (e.g. dpa.forces=[0, 1, 2] or --forces 0,1,2)")

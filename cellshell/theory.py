@@ -27,7 +27,7 @@ from cellshell.contact.maugis_dugdale import md_branch, md_m_of_abar, md_pulloff
 __all__ = [
     "R_hat", "E_hat_cell", "E_hat_pair",
     "F_s_bwdg", "F_s_jkr", "F_s_dmt", "F_s_shell", "F_s_norm", "kappa",
-    "R_c_dmt", "R_c_jkr", "F_bwdg", "psi_prime_bwdg", "psi_prime_bwdg_rest",
+    "R_c_dmt", "R_c_jkr", "hinge_bending_modulus", "reissner_stiffness", "F_bwdg", "psi_prime_bwdg", "psi_prime_bwdg_rest",
     "psi_prime_bwdg_pulloff", "F_s_bwdg_apex",
     "P_c_laplace", "R_c_liquid_drop", "P_c_liquid_drop", "R_c_truncated_spheres", "dugdale_line_tension",
     "tabor_mu", "z0_from_h0", "maugis_lambda", "md_scales",
@@ -520,6 +520,21 @@ def dugdale_integral(a, c, sigma0):
 # --------------------------------------------------------------------------------------------
 # Shell stiffness
 # --------------------------------------------------------------------------------------------
+
+def hinge_bending_modulus(k_b):
+    """Continuum bending modulus κ (nN·µm) of the hinge energy k_b(1 − cos(θ − θ*)) (S9) on an
+    equilateral triangulation: κ = (√3/2)·k_b (Seung & Nelson 1988; the Gaussian modulus differs)."""
+    return 0.5 * math.sqrt(3.0) * np.asarray(k_b, float)
+
+
+def reissner_stiffness(E_c, t_c, nu_c, R):
+    """Point-load stiffness k = F/w (nN/µm) of a thin spherical shell of radius R µm (Reissner
+    1946): k = 8√(κY)/R with Y = E_c·t_c (S8) and κ the bending modulus of the model's hinges,
+    :func:`hinge_bending_modulus` of k_b (S10). Valid for w ≲ t_c and pole regions of size
+    ℓ_R = (κ/Y)^(1/4)·√R ≪ R. Two plates indent both poles: F = k·R·ε, ε = (2R − Δz)/(2R)."""
+    k_b = E_c * t_c**3 / (12.0 * (1.0 - nu_c**2))
+    return 8.0 * np.sqrt(hinge_bending_modulus(k_b) * E_c * t_c) / R
+
 
 def inflation_strain(p, R, E_c, t_c, nu=1.0 / 3.0):
     """Equibiaxial membrane strain of a thin sphere under pressure p: ε = pR(1 − ν)/(2E_c t_c) [-].

@@ -73,7 +73,7 @@ def _dimension_table() -> dict[Any, str]:
     names = {
         "um": "length", "s": "time", "nN": "force", "kPa": "pressure", "nN/um": "tension",
         "kPa*s": "viscosity", "kPa*s/um": "friction coefficient", "kPa/um": "stiffness per area",
-        "kPa/s": "pressure rate", "nN/s": "force rate", "1/s": "rate", "um/s": "speed",
+        "kPa/s": "pressure rate", "nN/s": "force rate", "nN*s/um": "drag coefficient", "1/s": "rate", "um/s": "speed",
         "um**2": "area", "um**3": "volume", "nN*um": "energy", "": "dimensionless number",
         "kg": "mass", "K": "temperature",
     }

@@ -247,13 +247,17 @@ def test_markdown_table_lists_every_key_and_is_in_the_docs(repo_root):
 _CONFIGS = sorted((Path(__file__).resolve().parents[1] / "configs").glob("*.yaml"))
 
 
+# keys a quick variant may sample more coarsely than its full config
+SAMPLING_KEYS = [("compress", "forces"), ("compress", "rotations")]
+
+
 def _is_sweep_file(data: dict) -> bool:
     return any(k in data for k in ("axes", "samples", "experiment", "base"))
 
 
 def test_configs_folder_has_the_paper_set_ups(configs_dir):
     names = {p.stem for p in configs_dir.glob("*.yaml")}
-    for stem in ("relax", "ma", "dpa", "dpa_fig3", "adhere"):
+    for stem in ("relax", "ma", "dpa", "dpa_fig3", "adhere", "compress"):
         assert {stem, f"{stem}_quick"} <= names
 
 
@@ -273,6 +277,8 @@ def test_every_config_file_validates(path):
         quick = canonical_dict(cfg)
         assert quick["mesh"]["vertices"] == 642
         quick["mesh"].pop("vertices"), full_cfg["mesh"].pop("vertices")
+        for section, key in SAMPLING_KEYS:       # how many loads and orientations: not physics
+            quick[section].pop(key), full_cfg[section].pop(key)
         assert quick == full_cfg, "a quick variant must keep the physics of its full config"
 
 

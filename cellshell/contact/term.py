@@ -1,4 +1,5 @@
-"""Simulation term for Maugis–Dugdale contact between the cells of a system (S1–S6, S23–S25).
+"""Simulation terms for Maugis–Dugdale contact (S1–S6, S23–S25): between the cells of a system
+(:class:`CellCellContact`) and between the cells and a rigid plane (:class:`PlaneContact`).
 
 Each step: curvature sphere per triangle, candidate face pairs from the Verlet-style detector
 (margin h0 + overlap, or h + 2·b_max for the local law; skin ``contact.skin``), the MD pair
@@ -11,7 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from cellshell.contact import ContactDetector, cell_contact, triangle_curvature
+from cellshell.contact import ContactDetector, Plane, cell_contact, triangle_curvature
+from cellshell.contact.local_law import MODE_LOCAL
 from cellshell.contact.pairs import cap_height_max
 
 
@@ -38,6 +40,19 @@ def remove_rigid_residual(x, Fc) -> None:
     I = np.trace(I) * np.eye(3) - I
     omega = np.linalg.lstsq(I, np.cross(r, f).sum(0), rcond=None)[0]
     Fc[idx] -= m[:, None] * (f.sum(0) / M + np.cross(omega, r))
+
+
+def remove_tangential_residual(Fc, n) -> None:
+    """Remove in place the net force of wall forces Fc (N, 3) nN along the wall (normal n):
+    Fc_i −= m_i f_t/Σm, m_i = |Fc_i|. A flat wall at rest pushes along its normal only; the
+    local law's face tractions sum to it only over the tiling (:func:`remove_rigid_residual`)."""
+    idx = np.flatnonzero(np.abs(Fc).sum(axis=1) > 0.0)
+    if len(idx) == 0:
+        return
+    f = Fc[idx]
+    m = np.sqrt((f * f).sum(axis=1))
+    s = f.sum(axis=0)
+    Fc[idx] -= (m / m.sum())[:, None] * (s - np.dot(s, n) * n)[None, :]
 
 
 class CellCellContact:
@@ -134,3 +149,79 @@ class CellCellContact:
     def contact_area(self, cell) -> float:
         """A_c of one cell: the sum of its nodes' contact areas (µm²)."""
         return float(self.node_area[cell.nodes].sum())
+
+
+class _ToPlateNode:
+    """Friction-builder view that turns a plane's diagonal blocks on cell nodes i into pair
+    blocks (i, node): friction on the velocity relative to a moving plate (S25)."""
+
+    def __init__(self, fb, node: int):
+        self.fb, self.node = fb, int(node)
+
+    def add_diag(self, nodes, blocks) -> None:
+        nodes = np.asarray(nodes, np.int64)
+        self.fb.add_pairs(np.column_stack([nodes, np.full(len(nodes), self.node)]), blocks)
+
+
+class PlaneContact:
+    """MD contact of ``cells`` with a rigid :class:`cellshell.contact.Plane` (its law, range and
+    friction are the plane's). A fixed plane stays where it is. A moving plane (``node`` set)
+    rides on that node of the global x: its point is x[node] (only its height along the normal
+    counts), it takes minus the force it exerts on the cells (Newton's third law) plus ``load``
+    nN along its normal, its own drag ``zeta`` nN·s/µm, and the contact friction and stiffness
+    blocks couple each cell node to it, so that its motion is as implicit as the cells'.
+
+    After each step: ``force`` (3,) nN, the plane's force on the cells; ``node_area`` (N,) µm².
+    """
+
+    GUARD = CellCellContact.GUARD
+    PRE_MARGIN = 1.0    # µm beyond the range within which faces are looked at (caps bounded below)
+
+    def __init__(self, cells, plane: Plane, E: float, nu: float, node: int | None = None,
+                 load: float = 0.0, zeta: float = 1.0):
+        self.cells, self.plane = cells, plane
+        self.faces = np.ascontiguousarray(np.concatenate([c.faces for c in cells]))
+        self.E, self.nu = float(E), float(nu)
+        self.node, self.load, self.zeta = node, float(load), float(zeta)
+        self.force = np.zeros(3)
+        self.node_area = np.zeros(0)
+
+    def height(self, x) -> float:
+        """The plane's position along its normal (µm): (p0 − origin)·n_w."""
+        p0 = x[self.node] if self.node is not None else self.plane.p0
+        return float(np.dot(p0, self.plane.nw))
+
+    def add(self, x, F, fb, t) -> None:
+        pl = self.plane
+        if self.node is not None:
+            pl.p0 = np.array(x[self.node], float)
+        # faces whose nearest vertex lies within reach of the plane: the law's range plus
+        # twice the largest cap height of the nearby rounded triangles (PRE_MARGIN µm at most,
+        # else all faces count)
+        d = ((x - pl.p0) @ pl.nw)[self.faces].min(axis=1)
+        near = np.flatnonzero(d < pl.h0 + self.PRE_MARGIN)
+        kappa = triangle_curvature(x, self.faces, only=near)
+        b = cap_height_max(x, self.faces, kappa, pl.kappa_min)
+        if 2.0 * b + self.GUARD > self.PRE_MARGIN:
+            kappa = triangle_curvature(x, self.faces)
+            b = cap_height_max(x, self.faces, kappa, pl.kappa_min)
+            near = np.arange(len(self.faces))
+        near = near[d[near] < pl.h0 + 2.0 * b + self.GUARD]
+        Fc = np.zeros_like(F)
+        self.node_area = np.zeros(len(x))
+        normal = np.zeros((len(x), 3))
+        fric = fb if self.node is None else _ToPlateNode(fb, self.node)
+        if len(near):
+            pl.add_contact(x, self.faces, kappa, self.E, self.nu, F=Fc, fric=fric,
+                           node_area=self.node_area, node_normal=normal, faces_subset=near)
+        if pl.mode == MODE_LOCAL:
+            remove_tangential_residual(Fc, pl.nw)
+        self.force = Fc.sum(axis=0)
+        F += Fc
+        if self.node is not None:
+            F[self.node] += self.load * pl.nw - self.force
+            fb.diag[self.node] += self.zeta * np.eye(3)
+
+    def contact_area(self) -> float:
+        """A_c of the cells on this plane (µm²)."""
+        return float(self.node_area.sum())

@@ -19,6 +19,7 @@ REGISTRY: dict[str, str | Callable[..., ExperimentResult]] = {
     "ma": "cellshell.experiments.ma:run",
     "adhere": "cellshell.experiments.adhere:run",
     "dpa": "cellshell.experiments.dpa:run",
+    "compress": "cellshell.experiments.compress:run",
 }
 
 
