@@ -209,6 +209,17 @@ class DPAConfig(_Section):
         1.0, "ramp-rate factor once A_c < slow_fraction·A_c0 (1 = the paper's single ramp)")
 
 
+class SpreadConfig(_Section):
+    """Spreading of one cell on an adhesive rigid plane to a steady contact (Figs. S6-S8)."""
+
+    w: Quantity("nN/um", ge=0) = _f(0.2, "cell-plane adhesion energy (Figs. S7, S8: 0.2)")
+    gap: Quantity("um", ge=0) = _f(0.02, "initial distance between the cell and the plane (< contact.h0)")
+    steady_rate: Quantity("1/s", gt=0) = _f(1e-3, "relative contact-area change per s counted as steady")
+    window: Quantity("s", gt=0) = _f(5.0, "time window over which the contact-area change is measured")
+    min_time: Quantity("s", ge=0) = _f(1.0, "simulate at least this long")
+    max_time: Quantity("s", gt=0) = _f(120.0, "simulated-time cap of the spreading")
+
+
 class CompressConfig(_Section):
     """Compression between two parallel rigid plates (Fig. S5): held forces on the top plate."""
 
@@ -236,6 +247,7 @@ class Config(_Section):
     ma: MAConfig = Field(default_factory=MAConfig)
     adhere: AdhereConfig = Field(default_factory=AdhereConfig)
     dpa: DPAConfig = Field(default_factory=DPAConfig)
+    spread: SpreadConfig = Field(default_factory=SpreadConfig)
     compress: CompressConfig = Field(default_factory=CompressConfig)
 
     @model_validator(mode="after")
@@ -252,6 +264,9 @@ class Config(_Section):
         if not self.contact.h0 < self.cell.R:
             raise ValueError(f"contact.h0 = {self.contact.h0:g} µm must be smaller than cell.R = "
                              f"{self.cell.R:g} µm (the adhesive range is a surface property)")
+        if not self.spread.gap < self.contact.h0:
+            raise ValueError(f"spread.gap = {self.spread.gap:g} µm must be smaller than contact.h0 = "
+                             f"{self.contact.h0:g} µm (the cell must start within the adhesive range)")
         if not self.compress.gap < self.contact.h0:
             raise ValueError(f"compress.gap = {self.compress.gap:g} µm must be smaller than contact.h0 = "
                              f"{self.contact.h0:g} µm (the plates must start within the adhesive range)")

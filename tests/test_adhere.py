@@ -57,11 +57,11 @@ def test_default_window_does_not_take_a_plateau_of_the_front_for_a_steady_contac
 
     clock = {"t": 0.0}
     area = lambda t: 24.0 if t < 13.0 else 38.0        # µm²: plateau from 1 to 13 s, then a ring
-    contact = SimpleNamespace(contact_area=lambda cell: area(clock["t"]) if clock["t"] >= 1.0 else 10.0)
+    areas = lambda: (area(clock["t"]) if clock["t"] >= 1.0 else 10.0,) * 2
 
     def first_steady(window):
         d = AdhereConfig()
-        stop = SteadyContact(contact, None, None, d.min_time, d.steady_rate, window)
+        stop = SteadyContact(areas, d.min_time, d.steady_rate, window)
         for k in range(400):                            # 40 s in 0.1 s samples
             clock["t"] = 0.1 * k
             if stop(SimpleNamespace(t=clock["t"])) == Status.ok:

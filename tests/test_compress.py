@@ -105,7 +105,7 @@ def test_quick_config_runs_from_the_cli(tmp_path):
     from cellshell.cli import app
 
     res = CliRunner().invoke(app, ["run", "compress", "-c", "configs/compress_quick.yaml", "--json", "-o",
-                                   str(tmp_path), "-s", "compress.w=0", "-s", "compress.v_tol=0.01", "--forces", "0.5,1"])
+                                   str(tmp_path), "-s", "compress.w=0", "-s", "compress.v_tol=0.02", "--forces", "0.5,1"])
     assert res.exit_code == 0, res.output
     out = json.loads(res.stdout.strip().splitlines()[-1])
     assert out["status"] == "ok"

@@ -257,7 +257,7 @@ def _is_sweep_file(data: dict) -> bool:
 
 def test_configs_folder_has_the_paper_set_ups(configs_dir):
     names = {p.stem for p in configs_dir.glob("*.yaml")}
-    for stem in ("relax", "ma", "dpa", "dpa_fig3", "adhere", "compress"):
+    for stem in ("relax", "ma", "dpa", "dpa_fig3", "adhere", "compress", "spread"):
         assert {stem, f"{stem}_quick"} <= names
 
 

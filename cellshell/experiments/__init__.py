@@ -20,6 +20,7 @@ REGISTRY: dict[str, str | Callable[..., ExperimentResult]] = {
     "adhere": "cellshell.experiments.adhere:run",
     "dpa": "cellshell.experiments.dpa:run",
     "compress": "cellshell.experiments.compress:run",
+    "spread": "cellshell.experiments.spread:run",
 }
 
 

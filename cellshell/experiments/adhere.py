@@ -52,10 +52,11 @@ def setup_doublet(cfg):
 
 
 class SteadyContact:
-    """Stop condition: contact area steady (see module docstring)."""
+    """Stop condition: contact area steady (see module docstring). ``areas()`` returns the
+    contact areas (µm²) whose mean is watched: both cells of a doublet, or one cell on a plane."""
 
-    def __init__(self, contact, a, b, min_time, rate, window):
-        self.contact, self.a, self.b = contact, a, b
+    def __init__(self, areas, min_time, rate, window):
+        self.areas = areas
         self.min_time, self.rate, self.window = min_time, rate, window
         self.samples: deque = deque()
         self.rows: list = []
@@ -66,16 +67,16 @@ class SteadyContact:
         A = self.samples[-1][1] if self.samples else 0.0
         return f"R_c = {np.sqrt(A / np.pi):.3f} µm"
 
-    def area(self) -> tuple[float, float]:
-        return self.contact.contact_area(self.a), self.contact.contact_area(self.b)
+    def area(self) -> tuple[float, ...]:
+        return tuple(self.areas())
 
     def __call__(self, st: State):
         if st.t + 1e-12 < self.next_t:
             return None
         self.next_t = st.t + SAMPLE_EVERY
-        A_a, A_b = self.area()
-        A = 0.5 * (A_a + A_b)
-        self.rows.append((st.t, A_a, A_b))
+        areas = self.area()
+        A = sum(areas) / len(areas)
+        self.rows.append((st.t, *areas))
         self.samples.append((st.t, A))
         while self.samples and self.samples[0][0] < st.t - self.window - 1e-9:
             self.samples.popleft()
@@ -91,7 +92,8 @@ def adhere(cfg, out: Path | None = None, vtk: bool = False, name: str = "doublet
     started = time.perf_counter()
     a, b, contact, x = setup_doublet(cfg)
     sim = Simulation.from_config([a, b, contact], cfg.solver, wall_start=started)
-    steady = SteadyContact(contact, a, b, cfg.adhere.min_time, cfg.adhere.steady_rate, cfg.adhere.window)
+    steady = SteadyContact(lambda: (contact.contact_area(a), contact.contact_area(b)), cfg.adhere.min_time,
+                           cfg.adhere.steady_rate, cfg.adhere.window)
     series = None
     if vtk and out is not None:
         from cellshell.io import VTKSeries

@@ -146,6 +146,23 @@ def apparent_contact(x_A, x_B, band, iterations=3):
             "rho_A": rho_A, "rho_B": rho_B, "d": d}
 
 
+def apparent_contact_plane(x, p0, n, band):
+    """Apparent contact of a cell on a plane (point p0, unit normal n towards the cell): a dict
+    with ``R_c`` [µm], the contact angle ``theta`` [rad] inside the cell (cos θ = −d/ρ; Young–Dupré
+    on a substrate: w = γ(1 + cos θ)), the fitted radius ``rho`` and the centre's height ``d``
+    [µm]. The free surface, the nodes further than ``band`` [µm] from the plane, is fitted by a
+    sphere (:func:`fit_sphere`) that cuts the plane in a circle of radius √(ρ² − d²)."""
+    x = _points(x)
+    n = np.asarray(n, float) / np.linalg.norm(n)
+    free = (x - np.asarray(p0, float)) @ n > band
+    if free.sum() < 4:
+        raise ValueError(f"fewer than 4 free nodes beyond band = {band:g} µm")
+    c, rho = fit_sphere(x[free])
+    d = float((c - np.asarray(p0, float)) @ n)
+    ct = float(np.clip(-d / rho, -1.0, 1.0))
+    return {"R_c": float(np.sqrt(max(rho * rho - d * d, 0.0))), "theta": float(np.arccos(ct)), "rho": rho, "d": d}
+
+
 def centroid(x, weights=None):
     """(Weighted) mean position (3,) [µm] of node positions ``x`` (N, 3); ``weights`` (N,) optional."""
     x = _points(x)

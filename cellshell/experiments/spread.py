@@ -1,0 +1,105 @@
+"""``cellshell run spread``: a cell spreads on an adhesive rigid plane until its contact is steady
+(Figs. S6–S8).
+
+Set-up: the cell's resting state (orientation ``mesh.rotation_seed``) ``spread.gap`` above the
+plane z = 0 (normal +z). The plane carries the contact law of the ``contact`` section (``model``,
+E_cc, ν_cc, h0, friction; a rigid plane: Ê = E_cc/(1 − ν_cc²), S2) with the cell–plane adhesion
+``spread.w`` (:class:`cellshell.contact.term.PlaneContact`). Steady contact as for ``adhere``: the
+contact area A_c is sampled every 0.1 s and counts as steady once its relative change over
+``spread.window`` s is below ``spread.steady_rate`` per s (after ``spread.min_time``).
+
+Reported: A_c (µm²) and R_c = √(A_c/π) (µm) of the law's contact region; the apparent contact of
+the free surface (:func:`cellshell.experiments.measure.apparent_contact_plane`: R_c_app µm,
+theta_app degrees); the flatness r_max/R of Fig. S6 (r_max: the largest radius of curvature of a
+triangle touching the plane, 1/κ of its encompassing sphere; ``inf`` for a flat one, capped at
+``FLAT_CAP``·R); the volume change ΔV/V* and the ratio of the hydrostatic energy ½K·ΔV²/V* to the
+adhesion energy w·A_c of Fig. S7; steps and wall time. Ideal vesicles (γ = 0, no area or volume
+change) flatten only for R²w/(2κ) > 1 (Seifert & Lipowsky 1990), κ = (√3/2)·k_b for the model's
+hinges (:func:`cellshell.theory.hinge_bending_modulus`).
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from cellshell.contact import Plane, triangle_curvature
+from cellshell.contact.term import PlaneContact, mean_edge_length
+from cellshell.experiments.adhere import SteadyContact
+from cellshell.experiments.base import ExperimentResult, Status
+from cellshell.experiments.measure import apparent_contact_plane
+from cellshell.experiments.protocol import run_protocol
+from cellshell.model import make_cell
+from cellshell.solver.integrate import Simulation, State
+
+UNITS = {"A_c": "um^2", "R_c": "um", "R_c_app": "um", "theta_app": "deg", "flatness": "1", "volume_change": "1",
+         "energy_ratio": "1", "h": "um", "steps": "1", "sim_time": "s", "wall_s": "s", "t": "s"}
+FLAT_CAP = 100.0     # r_max/R reported for a triangle flatter than this (κ ≤ 1/(FLAT_CAP·R))
+
+
+def plane_law(cfg, cell, w):
+    """Keyword arguments of :class:`cellshell.contact.Plane` for the ``contact`` section's law
+    with background adhesion w (nN/µm), and the range h (µm) it uses (the local law's
+    h = max(h0, h0_edge·ℓ), as for cell–cell contact)."""
+    c = cfg.contact
+    local = c.model == "local"
+    h = max(c.h0, c.h0_edge * mean_edge_length(cell.ref)) if local else c.h0
+    R_max = c.R_max if c.R_max is not None else cfg.cell.R
+    return dict(w_background=w, h0=h, lambda_n=c.lambda_n, lambda_t=c.lambda_t,
+                md_mode="local" if local else "geometric", quadrature=c.quadrature,
+                kappa_min=1e-3 if local else 1.0 / R_max, kappa_rep=1.0 / R_max,
+                dt_stiff=cfg.solver.dt if (local and c.implicit) else 0.0), h
+
+
+def flatness(x, faces, node_area, R) -> float:
+    """r_max/R: the largest radius of curvature (1/κ, κ of the encompassing sphere) among the
+    triangles with a node in contact (node_area > 0), capped at FLAT_CAP; 1.0 without contact."""
+    touching = np.flatnonzero((node_area[faces] > 0).any(axis=1))
+    if len(touching) == 0:
+        return 1.0
+    kappa = triangle_curvature(x, faces, only=touching)[touching]
+    k_min = float(np.nanmin(kappa))
+    return FLAT_CAP if k_min <= 1.0 / (FLAT_CAP * R) else min(1.0 / (k_min * R), FLAT_CAP)
+
+
+def run(cfg, out: Path | None = None, vtk: bool = False) -> ExperimentResult:
+    started = time.perf_counter()
+    sp, R = cfg.spread, cfg.cell.R
+    cell = make_cell(cfg)
+    x = cell.rest_positions(cfg.mesh.rotation_seed)
+    x = x - [0.0, 0.0, x[:, 2].min() - sp.gap]
+    kw, h = plane_law(cfg, cell, sp.w)
+    plane = PlaneContact([cell], Plane([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], **kw), cfg.contact.E_cc,
+                         cfg.contact.nu_cc)
+    sim = Simulation.from_config([cell, plane], cfg.solver, wall_start=started)
+    steady = SteadyContact(lambda: (plane.contact_area(),), sp.min_time, sp.steady_rate, sp.window)
+    series = None
+    if vtk and out is not None:
+        from cellshell.io import VTKSeries
+        series = VTKSeries(Path(out) / "vtk", "cell")
+    end = run_protocol(sim, State(x, np.zeros_like(x)), steady, max_time=min(sp.max_time, cfg.solver.max_time),
+                       vtk=series, vtk_every=cfg.output.vtk_every, faces=cell.ref.faces,
+                       point_data=lambda st: {"velocity": st.v, "contact_area": plane.node_area},
+                       progress="spread", describe=steady.describe, started=started)
+    xf = end.state.x
+    A = plane.contact_area()
+    status, message = end.status, end.message
+    if status == Status.ok and A <= 0:
+        status, message = Status.not_reached, "the cell never touched the plane"
+    dV = cell.volume(xf) / cell.V_star - 1.0
+    K = cfg.cell.K
+    values = {"A_c": A, "R_c": float(np.sqrt(A / np.pi)), "R_c_app": float("nan"), "theta_app": float("nan"),
+              "flatness": flatness(xf, cell.faces, plane.node_area, R), "volume_change": float(dV),
+              "energy_ratio": float(0.5 * K * dV**2 * cell.V_star / (sp.w * A)) if sp.w * A > 0 else float("nan"),
+              "h": h, "steps": end.state.step, "sim_time": end.state.t, "wall_s": end.wall_s}
+    if A > 0 and np.all(np.isfinite(xf)):
+        try:
+            app = apparent_contact_plane(xf, [0.0, 0.0, 0.0], [0.0, 0.0, 1.0], 2.0 * h)
+            values["R_c_app"], values["theta_app"] = app["R_c"], float(np.degrees(app["theta"]))
+        except ValueError:
+            pass
+    history = pd.DataFrame(steady.rows, columns=["t", "A_c"])
+    return ExperimentResult(status, values, tables={"history": history}, units=UNITS, message=message)
