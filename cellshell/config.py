@@ -121,6 +121,8 @@ class ContactParams(_Section):
         1.0, "local model: smallest adhesive range in mean rest edge lengths l, h = max(h0, h0_edge*l)")
     implicit: bool = Field(
         True, description="local model: contact stiffness in the friction matrix (linearly implicit, S27)")
+    gamma_cc: Quantity("nN/um", ge=0) | None = _f(
+        None, "active tension inside the cell-cell contact region (Fig. S9; null = cell.gamma)")
 
 
 class MeshParams(_Section):

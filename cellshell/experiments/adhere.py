@@ -51,6 +51,17 @@ def setup_doublet(cfg):
     return a, b, contact, np.vstack([xa, xb])
 
 
+def doublet_terms(cfg, a, b, contact) -> list:
+    """The doublet's force terms: both cells, their contact and, with ``contact.gamma_cc`` set,
+    the interfacial tension of the contact region (:mod:`cellshell.mechanics.interfacial`)."""
+    terms = [a, b, contact]
+    g_cc = cfg.contact.gamma_cc
+    if g_cc is not None and g_cc != cfg.cell.gamma:
+        from cellshell.mechanics.interfacial import InterfacialTension
+        terms.append(InterfacialTension(np.concatenate([a.faces, b.faces]), contact, cfg.cell.gamma, g_cc))
+    return terms
+
+
 class SteadyContact:
     """Stop condition: contact area steady (see module docstring). ``areas()`` returns the
     contact areas (µm²) whose mean is watched: both cells of a doublet, or one cell on a plane."""
@@ -91,7 +102,7 @@ def adhere(cfg, out: Path | None = None, vtk: bool = False, name: str = "doublet
     """Run the adhesion phase; returns (cells, contact, ProtocolEnd, SteadyContact)."""
     started = time.perf_counter()
     a, b, contact, x = setup_doublet(cfg)
-    sim = Simulation.from_config([a, b, contact], cfg.solver, wall_start=started)
+    sim = Simulation.from_config(doublet_terms(cfg, a, b, contact), cfg.solver, wall_start=started)
     steady = SteadyContact(lambda: (contact.contact_area(a), contact.contact_area(b)), cfg.adhere.min_time,
                            cfg.adhere.steady_rate, cfg.adhere.window)
     series = None

@@ -34,7 +34,7 @@ import pandas as pd
 
 from cellshell import theory
 from cellshell.experiments import measure
-from cellshell.experiments.adhere import adhere
+from cellshell.experiments.adhere import adhere, doublet_terms
 from cellshell.experiments.base import ExperimentResult, Status
 from cellshell.experiments.protocol import run_protocol
 from cellshell.solver.integrate import Simulation, State
@@ -95,7 +95,7 @@ def pulloff(cfg, out: Path | None = None, vtk: bool = False) -> ExperimentResult
     axis = _axis(a, b, st0.x)
     free = lambda x: (contact.node_area[a.nodes] == 0.0, contact.node_area[b.nodes] == 0.0)
     pull = PullForce(a, b, axis, free)
-    sim = _pull_simulation([a, b, contact, pull], cfg, end.wall_s)
+    sim = _pull_simulation([*doublet_terms(cfg, a, b, contact), pull], cfg, end.wall_s)
     c0 = (a.centroid(st0.x), b.centroid(st0.x))
     rows = []
     event = {}
@@ -157,7 +157,7 @@ def contact_radius(cfg, out: Path | None = None, vtk: bool = False) -> Experimen
         mA = measure.top_nodes(st0.x[a.nodes], -axis, cfg.dpa.top_fraction)
         mB = measure.top_nodes(st0.x[b.nodes], axis, cfg.dpa.top_fraction)
         pull = PullForce(a, b, axis, lambda x, mA=mA, mB=mB: (mA, mB), F=float(F))
-        sim = _pull_simulation([a, b, contact, pull], cfg, wall)
+        sim = _pull_simulation([*doublet_terms(cfg, a, b, contact), pull], cfg, wall)
         A_start = 0.5 * (contact.contact_area(a) + contact.contact_area(b)) or 1.0
 
         def lost(st: State, A_start=A_start):

@@ -46,3 +46,27 @@ def pressure_energy_forces(x, faces, P0, K, V_star, F):
         F[i, 1] += P * g[i, 1]
         F[i, 2] += P * g[i, 2]
     return -P0 * V + 0.5 * K * (V - V_star) ** 2 / V_star
+
+
+@njit
+def face_tension_forces(x, faces, gamma_f, F):
+    """F += −Σ_f γ_f ∂A_f/∂x for a tension γ_f (nN/µm) per listed face (S17 face by face);
+    returns Σ γ_f A_f (nN·µm)."""
+    E = 0.0
+    for f in range(faces.shape[0]):
+        i0, i1, i2 = faces[f, 0], faces[f, 1], faces[f, 2]
+        ax, ay, az = x[i1, 0] - x[i0, 0], x[i1, 1] - x[i0, 1], x[i1, 2] - x[i0, 2]
+        bx, by, bz = x[i2, 0] - x[i0, 0], x[i2, 1] - x[i0, 1], x[i2, 2] - x[i0, 2]
+        cx, cy, cz = ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
+        twoA = np.sqrt(cx * cx + cy * cy + cz * cz)
+        nx, ny, nz = cx / twoA, cy / twoA, cz / twoA
+        E += 0.5 * gamma_f[f] * twoA
+        g = 0.5 * gamma_f[f]
+        # F_i −= γ·½ n × (x_k − x_j) for the cycle (i, j, k)
+        for s in range(3):
+            i, j, k = faces[f, s], faces[f, (s + 1) % 3], faces[f, (s + 2) % 3]
+            ex, ey, ez = x[k, 0] - x[j, 0], x[k, 1] - x[j, 1], x[k, 2] - x[j, 2]
+            F[i, 0] -= g * (ny * ez - nz * ey)
+            F[i, 1] -= g * (nz * ex - nx * ez)
+            F[i, 2] -= g * (nx * ey - ny * ex)
+    return E
