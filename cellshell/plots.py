@@ -4,6 +4,10 @@
   the resampled points coloured by F̄_s = F_s/(π·R̂·w) when a DPA result exists.
 - :func:`plot_ma`: slices of the swept field (P_c) over the first two axes at each value of the
   third, with the level contour.
+- :func:`plot_compress`: Fig. S5 — held force against strain (mean ± SD over the orientations)
+  from a ``compress`` run folder, with the fitted F = c·εⁿ + F_0 and the Hertzian n = 3/2.
+- :func:`plot_spread`: Fig. S6 — flatness r_max/R against R²w/(2k_b) from a ``spread`` sweep,
+  with the ideal-vesicle threshold (1 in the paper's k_b; √3/2 in the hinges' κ).
 """
 
 from __future__ import annotations
@@ -204,4 +208,70 @@ def plot_ma(sweep_dir: str | Path, level: float | str | None = "250 Pa", field: 
     return _save(fig, Path(out) if out else sweep_dir / "plots" / "ma_slices")
 
 
-__all__ = ["plot_surface", "plot_ma", "label"]
+def plot_compress(run_dir: str | Path, out: str | Path | None = None) -> list[Path]:
+    """Fig. S5 from ``run_dir/equilibria.parquet`` (``cellshell run compress``)."""
+    import pandas as pd
+
+    from cellshell.experiments.compress import fit_power_law
+
+    run_dir = Path(run_dir)
+    path = run_dir / "equilibria.parquet"
+    if not path.is_file():
+        raise SweepError(f"{path} not found: expected the folder of a 'cellshell run compress'")
+    df = pd.read_parquet(path)
+    df = df[df.steady]
+    if df.empty:
+        raise SweepError(f"{path}: no force reached equilibrium")
+    g = df.groupby("F").strain
+    F = np.array(sorted(g.groups))
+    e, sd = g.mean().loc[F].to_numpy(), g.std(ddof=1).fillna(0.0).loc[F].to_numpy()
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(5, 4))
+    ax.errorbar(e, F, xerr=sd, fmt="o", color="k", capsize=3, label=f"{df.rotation.nunique()} orientations")
+    n, c, F0 = fit_power_law(F, e)
+    if np.isfinite(n):
+        es = np.linspace(max(e.min(), 1e-6), e.max(), 100)
+        ax.plot(es, c * es**n + F0, "-", color="C0", label=f"fit F = cε^n + F_0, n = {n:.2f}")
+        m = F >= 0
+        c32 = np.linalg.lstsq(np.column_stack([e[m] ** 1.5, np.ones(m.sum())]), F[m], rcond=None)[0]
+        ax.plot(es, c32[0] * es**1.5 + c32[1], "--", color="C1", label="Hertz, n = 3/2")
+    ax.axhline(0.0, color="0.6", lw=0.8)
+    ax.set_xlabel("strain ε = (2R − Δz)/(2R)")
+    ax.set_ylabel("plate force F (nN)")
+    ax.legend(fontsize=8)
+    return _save(fig, Path(out) if out else run_dir / "plots" / "compress")
+
+
+def plot_spread(sweep_dir: str | Path, out: str | Path | None = None) -> list[Path]:
+    """Fig. S6 from a ``spread`` sweep folder: flatness against R²w/(2k_b) per point."""
+    import json
+
+    from cellshell.mechanics.bending import bending_rigidity
+    from cellshell.sweep.store import read_results
+
+    sweep_dir = Path(sweep_dir)
+    df, _ = read_results(sweep_dir)
+    df = df[df.status == "ok"] if "status" in df else df
+    if df.empty or "flatness" not in df:
+        raise SweepError(f"{sweep_dir}: no finished spread point with a flatness")
+    q = []
+    for cj in df.config_json:
+        c = json.loads(cj)
+        k_b = bending_rigidity(c["cell"]["E_c"], c["cell"]["t_c"], c["cell"]["nu_c"])
+        q.append(c["cell"]["R"] ** 2 * c["spread"]["w"] / (2.0 * k_b))
+    q = np.asarray(q)
+    order = np.argsort(q)
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(5, 4))
+    ax.plot(q[order], df.flatness.to_numpy()[order], "o-", color="k")
+    ax.axvline(1.0, color="C1", ls="--", lw=1, label="R²w/(2k_b) = 1 (paper)")
+    ax.axvline(np.sqrt(3) / 2, color="C0", ls=":", lw=1, label="R²w/(2κ) = 1, κ = (√3/2)k_b")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("R²w/(2k_b)")
+    ax.set_ylabel("flatness r_max/R")
+    ax.legend(fontsize=8)
+    return _save(fig, Path(out) if out else sweep_dir / "plots" / "spread_flatness")
+
+
+__all__ = ["plot_surface", "plot_ma", "plot_compress", "plot_spread", "label"]

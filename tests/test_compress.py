@@ -146,3 +146,22 @@ def test_compress_config_errors_are_one_line(data, words):
     assert "\n" not in msg
     for w in words:
         assert w in msg, msg
+
+
+def test_fig_S5_plot_of_a_compress_folder(tmp_path):
+    """``cellshell plot compress DIR`` draws F against ε from the run's equilibria table."""
+    import pandas as pd
+    from typer.testing import CliRunner
+
+    from cellshell.cli import app
+
+    e = np.linspace(0.1, 0.4, 6)
+    rows = [(r, F, 12 * (1 - x), x, 1.0, 1.0, -F, F, True, 0.0)
+            for r in range(2) for F, x in zip(3 * e**1.5 - 0.2, e + 0.002 * r)]
+    pd.DataFrame(rows, columns=["rotation", "F", "gap", "strain", "A_top", "A_bottom", "Fz_top", "Fz_bottom",
+                                "steady", "t"]).to_parquet(tmp_path / "equilibria.parquet")
+    res = CliRunner().invoke(app, ["plot", "compress", str(tmp_path)])
+    assert res.exit_code == 0, res.output
+    assert (tmp_path / "plots" / "compress.png").stat().st_size > 1000
+    res = CliRunner().invoke(app, ["plot", "compress", str(tmp_path / "none")])
+    assert res.exit_code == 2 and "equilibria.parquet not found" in res.output

@@ -77,3 +77,36 @@ def test_spread_config_errors_are_one_line():
         config_from_dict({"spread": {"gap": "60 nm"}})
     msg = str(err.value)
     assert "\n" not in msg and "spread.gap = 0.06 µm must be smaller than contact.h0 = 0.05 µm" in msg
+
+
+def _toy_spread(cfg, out=None, vtk=False):
+    """Stands in for ``spread`` in the plot test: flatness 1 below R²w/(2k_b) = 1, growing above."""
+    from cellshell.experiments.base import ExperimentResult, Status
+
+    q = cfg.cell.R**2 * cfg.spread.w / (2 * bending_rigidity(cfg.cell.E_c, cfg.cell.t_c, cfg.cell.nu_c))
+    return ExperimentResult(Status.ok, {"flatness": 1.0 + 10.0 * max(q - 1.0, 0.0)}, units={"flatness": "1"})
+
+
+def test_fig_S6_sweep_config_and_plot(tmp_path):
+    """The Fig. S6 sweep config spans R²w/(2k_b) = 0.25 … 4 and ``cellshell plot spread`` draws it."""
+    import typer
+    from typer.testing import CliRunner
+
+    from cellshell import experiments
+    from cellshell.sweep.cli import register
+
+    saved = dict(experiments.REGISTRY)
+    experiments.register("spread", _toy_spread)          # the real one: minutes per point
+    try:
+        app = typer.Typer()
+        register(app)
+        out = tmp_path / "s6"
+        run = CliRunner().invoke(app, ["sweep", "spread", "configs/sweep_spread_vesicle.yaml", "--out", str(out),
+                                       "--backend", "serial", "--no-progress"])
+        assert run.exit_code == 0, run.output
+        res = CliRunner().invoke(app, ["plot", "spread", str(out)])
+        assert res.exit_code == 0, res.output
+        assert (out / "plots" / "spread_flatness.png").stat().st_size > 1000
+    finally:
+        experiments.REGISTRY.clear()
+        experiments.REGISTRY.update(saved)

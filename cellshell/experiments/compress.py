@@ -122,23 +122,32 @@ def deformation_speed(x, v, n) -> float:
     return float(max(np.sqrt((u**2).sum(axis=1)).max(), abs(v[n, 2])))
 
 
-def fit_exponent(F, strain) -> float:
-    """Exponent n of F = c·εⁿ + F_0 fitted to the compressive branch (F ≥ 0) by least squares;
-    F_0 takes the adhesion (F_0 = 0 for non-adhesive plates). NaN with fewer than four forces."""
+def fit_power_law(F, strain) -> tuple[float, float, float]:
+    """(n, c, F_0) of F = c·εⁿ + F_0 fitted to the compressive branch (F ≥ 0, ε > 0) by least
+    squares (n by a scan and a bounded refinement, c and F_0 linear); F_0 takes the adhesion
+    (0 for non-adhesive plates). NaNs with fewer than four such forces."""
     F, e = np.asarray(F, float), np.asarray(strain, float)
     m = (F >= 0) & (e > 0) & np.isfinite(e)
     if m.sum() < 4:
-        return float("nan")
+        return float("nan"), float("nan"), float("nan")
     F, e = F[m], e[m]
 
-    def residual(n):
+    def solve(n):
         A = np.column_stack([e**n, np.ones_like(e)])
-        return float(np.linalg.lstsq(A, F, rcond=None)[1].sum()) if len(e) > 2 else 0.0
+        coef, *_ = np.linalg.lstsq(A, F, rcond=None)
+        return coef, float(((A @ coef - F) ** 2).sum())
 
-    ns = np.linspace(0.5, 6.0, 111)
-    n0 = ns[int(np.argmin([residual(n) for n in ns]))]
     from scipy.optimize import minimize_scalar
-    return float(minimize_scalar(residual, bounds=(max(0.3, n0 - 0.1), n0 + 0.1), method="bounded").x)
+    ns = np.linspace(0.5, 6.0, 111)
+    n0 = ns[int(np.argmin([solve(n)[1] for n in ns]))]
+    n = float(minimize_scalar(lambda n: solve(n)[1], bounds=(max(0.3, n0 - 0.1), n0 + 0.1), method="bounded").x)
+    (c, F0), _ = solve(n)
+    return n, float(c), float(F0)
+
+
+def fit_exponent(F, strain) -> float:
+    """The exponent n of :func:`fit_power_law` (Fig. S5: the Hertzian 3/2 around F = 0)."""
+    return fit_power_law(F, strain)[0]
 
 
 def run(cfg, out: Path | None = None, vtk: bool = False) -> ExperimentResult:

@@ -290,6 +290,7 @@ def register(app: typer.Typer) -> None:
         _run_and_report(run)
 
     plot_app = _plot_group(app)
+    _register_set_up_plots(plot_app)
 
     @plot_app.command("surface", short_help="Fig. 4b: the isosurface, grid points and DPA samples.")
     @_one_line
@@ -326,6 +327,44 @@ def register(app: typer.Typer) -> None:
 
         try:
             paths = plot_ma(directory, level=level, field=field, out=out)
+        except _errors() as exc:
+            _fail(str(exc))
+        for p in paths:
+            typer.echo(str(p))
+
+
+def _register_set_up_plots(plot_app: typer.Typer) -> None:
+    """``plot compress RUN_DIR`` (Fig. S5) and ``plot spread SWEEP_DIR`` (Fig. S6)."""
+
+    @plot_app.command("compress", short_help="Fig. S5: plate force against strain of a compress run.")
+    @_one_line
+    def plot_compress_cmd(
+        directory: Annotated[Path, typer.Argument(metavar="DIR", help="Folder of a 'cellshell run compress'.")],
+        out: Annotated[Path | None, typer.Option("--out", "-o", metavar="STEM",
+                                                 help="Output path without suffix (default DIR/plots/compress).")] = None,
+    ) -> None:
+        """Fig. S5: F against ε (mean ± SD over orientations), the fitted n and the Hertzian 3/2."""
+        from cellshell.plots import plot_compress
+
+        try:
+            paths = plot_compress(directory, out=out)
+        except _errors() as exc:
+            _fail(str(exc))
+        for p in paths:
+            typer.echo(str(p))
+
+    @plot_app.command("spread", short_help="Fig. S6: flatness against R^2 w/(2 k_b) of a spread sweep.")
+    @_one_line
+    def plot_spread_cmd(
+        directory: Annotated[Path, typer.Argument(metavar="DIR", help="Sweep folder of 'cellshell sweep spread'.")],
+        out: Annotated[Path | None, typer.Option("--out", "-o", metavar="STEM",
+                                                 help="Output path without suffix (default DIR/plots/spread_flatness).")] = None,
+    ) -> None:
+        """Fig. S6: r_max/R against R²w/(2k_b) with the ideal-vesicle threshold."""
+        from cellshell.plots import plot_spread
+
+        try:
+            paths = plot_spread(directory, out=out)
         except _errors() as exc:
             _fail(str(exc))
         for p in paths:
