@@ -260,18 +260,14 @@ class Config(_Section):
         if self.ma.R_o is not None and not self.ma.R_o > self.ma.R_p + self.ma.R_r:
             raise ValueError(f"ma.R_o = {self.ma.R_o:g} µm must exceed ma.R_p + ma.R_r = "
                              f"{self.ma.R_p + self.ma.R_r:g} µm (the flat tip face lies outside the torus)")
-        if not self.adhere.gap < self.contact.h0:
-            raise ValueError(f"adhere.gap = {self.adhere.gap:g} µm must be smaller than contact.h0 = "
-                             f"{self.contact.h0:g} µm (cells must start within the adhesive range)")
+        for section, who in (("adhere", "cells"), ("spread", "the cell"), ("compress", "the plates")):
+            gap = getattr(self, section).gap
+            if not gap < self.contact.h0:
+                raise ValueError(f"{section}.gap = {gap:g} µm must be smaller than contact.h0 = "
+                                 f"{self.contact.h0:g} µm ({who} must start within the adhesive range)")
         if not self.contact.h0 < self.cell.R:
             raise ValueError(f"contact.h0 = {self.contact.h0:g} µm must be smaller than cell.R = "
                              f"{self.cell.R:g} µm (the adhesive range is a surface property)")
-        if not self.spread.gap < self.contact.h0:
-            raise ValueError(f"spread.gap = {self.spread.gap:g} µm must be smaller than contact.h0 = "
-                             f"{self.contact.h0:g} µm (the cell must start within the adhesive range)")
-        if not self.compress.gap < self.contact.h0:
-            raise ValueError(f"compress.gap = {self.compress.gap:g} µm must be smaller than contact.h0 = "
-                             f"{self.contact.h0:g} µm (the plates must start within the adhesive range)")
         if not self.compress.forces:
             raise ValueError("compress.forces is empty; give at least one force in nN on the top plate "
                              "(e.g. compress.forces=[0, 1, 2] or --forces 0,1,2)")

@@ -151,6 +151,20 @@ class CellCellContact:
         return float(self.node_area[cell.nodes].sum())
 
 
+def plane_law(contact, cell, w: float, dt: float) -> tuple[dict, float]:
+    """Keyword arguments of :class:`cellshell.contact.Plane` for the law of a ``contact`` config
+    section against a rigid plane with adhesion w (nN/µm), and the range h (µm) it uses: as for
+    cell–cell contact, the local law's h = max(h0, h0_edge·ℓ) (ℓ the cell's mean edge length),
+    its stiffness implicit with the solver step dt (s)."""
+    local = contact.model == "local"
+    h = max(contact.h0, contact.h0_edge * mean_edge_length(cell.ref)) if local else contact.h0
+    R_max = contact.R_max if contact.R_max is not None else cell.material.R
+    return dict(w_background=w, h0=h, lambda_n=contact.lambda_n, lambda_t=contact.lambda_t,
+                md_mode="local" if local else "geometric", quadrature=contact.quadrature,
+                kappa_min=1e-3 if local else 1.0 / R_max, kappa_rep=1.0 / R_max,
+                dt_stiff=dt if (local and contact.implicit) else 0.0), h
+
+
 class _ToPlateNode:
     """Friction-builder view that turns a plane's diagonal blocks on cell nodes i into pair
     blocks (i, node): friction on the velocity relative to a moving plate (S25)."""

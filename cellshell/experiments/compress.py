@@ -32,7 +32,7 @@ import numpy as np
 import pandas as pd
 
 from cellshell.contact import Plane
-from cellshell.contact.term import PlaneContact, mean_edge_length
+from cellshell.contact.term import PlaneContact, plane_law
 from cellshell.experiments.base import ExperimentResult, Status
 from cellshell.experiments.protocol import run_protocol
 from cellshell.model import make_cell
@@ -48,15 +48,8 @@ CHECK_EVERY = 20   # steps between equilibrium checks
 
 def plates_for(cfg, cell, x):
     """Lower (fixed) and upper (moving, on node cell.n) PlaneContact terms for the cell at x."""
-    c = cfg.contact
-    local = c.model == "local"
-    h = max(c.h0, c.h0_edge * mean_edge_length(cell.ref)) if local else c.h0
-    R_max = c.R_max if c.R_max is not None else cfg.cell.R
-    kw = dict(w_background=cfg.compress.w, h0=h, lambda_n=c.lambda_n, lambda_t=c.lambda_t,
-              md_mode="local" if local else "geometric", quadrature=c.quadrature,
-              kappa_min=1e-3 if local else 1.0 / R_max, kappa_rep=1.0 / R_max,
-              dt_stiff=cfg.solver.dt if (local and c.implicit) else 0.0)
-    gap = cfg.compress.gap
+    kw, h = plane_law(cfg.contact, cell, cfg.compress.w, cfg.solver.dt)
+    gap, c = cfg.compress.gap, cfg.contact
     lower = Plane([0.0, 0.0, x[:, 2].min() - gap], [0.0, 0.0, 1.0], **kw)
     upper = Plane([0.0, 0.0, x[:, 2].max() + gap], [0.0, 0.0, -1.0], **kw)
     bottom = PlaneContact([cell], lower, c.E_cc, c.nu_cc)

@@ -27,7 +27,7 @@ import numpy as np
 import pandas as pd
 
 from cellshell.contact import Plane, triangle_curvature
-from cellshell.contact.term import PlaneContact, mean_edge_length
+from cellshell.contact.term import PlaneContact, plane_law
 from cellshell.experiments.adhere import SteadyContact
 from cellshell.experiments.base import ExperimentResult, Status
 from cellshell.experiments.measure import apparent_contact_plane
@@ -38,20 +38,6 @@ from cellshell.solver.integrate import Simulation, State
 UNITS = {"A_c": "um^2", "R_c": "um", "R_c_app": "um", "theta_app": "deg", "flatness": "1", "volume_change": "1",
          "energy_ratio": "1", "h": "um", "steps": "1", "sim_time": "s", "wall_s": "s", "t": "s"}
 FLAT_CAP = 100.0     # r_max/R reported for a triangle flatter than this (κ ≤ 1/(FLAT_CAP·R))
-
-
-def plane_law(cfg, cell, w):
-    """Keyword arguments of :class:`cellshell.contact.Plane` for the ``contact`` section's law
-    with background adhesion w (nN/µm), and the range h (µm) it uses (the local law's
-    h = max(h0, h0_edge·ℓ), as for cell–cell contact)."""
-    c = cfg.contact
-    local = c.model == "local"
-    h = max(c.h0, c.h0_edge * mean_edge_length(cell.ref)) if local else c.h0
-    R_max = c.R_max if c.R_max is not None else cfg.cell.R
-    return dict(w_background=w, h0=h, lambda_n=c.lambda_n, lambda_t=c.lambda_t,
-                md_mode="local" if local else "geometric", quadrature=c.quadrature,
-                kappa_min=1e-3 if local else 1.0 / R_max, kappa_rep=1.0 / R_max,
-                dt_stiff=cfg.solver.dt if (local and c.implicit) else 0.0), h
 
 
 def flatness(x, faces, node_area, R) -> float:
@@ -71,7 +57,7 @@ def run(cfg, out: Path | None = None, vtk: bool = False) -> ExperimentResult:
     cell = make_cell(cfg)
     x = cell.rest_positions(cfg.mesh.rotation_seed)
     x = x - [0.0, 0.0, x[:, 2].min() - sp.gap]
-    kw, h = plane_law(cfg, cell, sp.w)
+    kw, h = plane_law(cfg.contact, cell, sp.w, cfg.solver.dt)
     plane = PlaneContact([cell], Plane([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], **kw), cfg.contact.E_cc,
                          cfg.contact.nu_cc)
     sim = Simulation.from_config([cell, plane], cfg.solver, wall_start=started)
