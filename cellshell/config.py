@@ -179,6 +179,8 @@ class MAConfig(_Section):
         None, "outer radius of a flat tip face (null = the paper's thin tip, outer radius R_p + 2R_r)")
     gap: Quantity("um", ge=0) = _f(0.0, "initial distance between cell and pipette torus")
     record_every: Quantity("s", gt=0) = _f(0.1, "simulated time between recorded L_p(ΔP) rows")
+    L_p_from: Literal["mouth", "front"] = _f(
+        "mouth", "origin of the aspirated length L_p: the torus' centre plane (mouth) or the pipette's front (mouth - R_r)")
 
 
 class AdhereConfig(_Section):

@@ -89,11 +89,15 @@ def test_halving_the_ramp_rate_changes_F_s_by_less_than_3_percent(runs):
     assert abs(runs["thick"]["F_s"] / runs["thick_fast"]["F_s"] - 1) < 0.03
 
 
-def test_contact_radius_mode_table():
+def test_contact_radius_mode_table(tmp_path):
+    """Configuration B: each held force starts from the adhered state, its contact compared with
+    the adhered one; with ``--vtk`` the adhesion and every force write a ParaView series."""
     cfg = load_config("configs/dpa_quick.yaml", ["dpa.mode=contact-radius", "dpa.forces=0,2",
                                                  "dpa.hold_time=1", "adhere.max_time=15", "adhere.window=2",
                                                  "adhere.steady_rate=0.05"])
-    res = run_experiment("dpa", cfg)
+    res = run_experiment("dpa", cfg, out=tmp_path, vtk=True)
+    for name in ("adhere", "force_0", "force_1"):
+        assert (tmp_path / "vtk" / f"{name}.pvd").is_file(), name
     assert res.status.value == "ok", res.summary()
     t = res.tables["contact_radius"]
     assert list(t["F"]) == [0.0, 2.0]

@@ -118,3 +118,18 @@ def test_not_reached_is_a_status_not_an_exception():
     assert res.status.value == "not_reached"
     assert np.isnan(res.values["P_c"]) and res.values["L_p"] < 3.5
     assert len(res.tables["curve"]) > 2
+
+
+def test_L_p_from_the_front_adds_the_tip_rounding():
+    """``ma.L_p_from: front`` measures the tongue from the tip face z_m − R_r: the same shape
+    reads R_r longer (so L_p = R_p comes at a lower pressure; docs/validation.md)."""
+    from cellshell.experiments.ma import setup
+
+    cfg = load_config("configs/ma_quick.yaml")
+    cell, pip, x = setup(cfg)
+    x = x.copy()
+    x[np.argmax(x[:, 2]), 2] = pip.z_m + 1.3             # a tongue tip 1.3 µm past the mouth
+    assert pip.aspirated_length(x) == pytest.approx(1.3)
+    assert pip.aspirated_length(x, "front") == pytest.approx(1.3 + cfg.ma.R_r)
+    x[:, 2] -= 2.0                                      # a cell short of the front reads 0
+    assert pip.aspirated_length(x, "front") == 0.0

@@ -151,6 +151,9 @@ class Pipette:
         pipette_forces(x, A, gV, c.offset, c.offset + c.n, c.edges, self._degree, self.R_p, self.R_r,
                        self.z_m, self.R_o, self.k_p, self.lambda_n_p, self.lambda_t_p, self.dP, F, fb.diag)
 
-    def aspirated_length(self, x: np.ndarray) -> float:
-        """L_p: how far the tongue's tip is past the mouth plane (µm), 0 if not at all."""
-        return max(0.0, float(x[self.cell.nodes][:, 2].max() - self.z_m))
+    def aspirated_length(self, x: np.ndarray, origin: str = "mouth") -> float:
+        """L_p: how far the tongue's tip is past the mouth plane z_m, the torus' centre plane
+        (``origin="mouth"``), or past the pipette's front z_m − R_r, the tip face the cell meets
+        (``"front"``), in µm; 0 if not at all."""
+        z0 = self.z_m - (self.R_r if origin == "front" else 0.0)
+        return max(0.0, float(x[self.cell.nodes][:, 2].max() - z0))

@@ -145,26 +145,33 @@ def contact_radius(cfg, out: Path | None = None, vtk: bool = False) -> Experimen
     rows = []
     wall = 0.0
     status = Status.ok
-    (a, b), contact, end, steady = adhere(cfg, out, False)
+    (a, b), contact, end, steady = adhere(cfg, out, vtk, name="adhere")
     wall += end.wall_s
     if end.status != Status.ok:
         return ExperimentResult(end.status, {"wall_s": wall}, units=UNITS, message=f"adhesion phase: {end.message}")
     st0 = end.state
     axis = _axis(a, b, st0.x)
-    R_c0 = float(np.sqrt(0.5 * sum(steady.area()) / np.pi))
-    for F in cfg.dpa.forces:
+    A0 = 0.5 * sum(steady.area())           # the adhered state's contact: every force starts there
+    R_c0 = float(np.sqrt(A0 / np.pi))
+    faces = np.concatenate([a.ref.faces, b.ref.faces + a.n])
+    for k, F in enumerate(cfg.dpa.forces):
         # the top fraction of nodes at either apex, chosen once from the adhered shape
         mA = measure.top_nodes(st0.x[a.nodes], -axis, cfg.dpa.top_fraction)
         mB = measure.top_nodes(st0.x[b.nodes], axis, cfg.dpa.top_fraction)
         pull = PullForce(a, b, axis, lambda x, mA=mA, mB=mB: (mA, mB), F=float(F))
         sim = _pull_simulation([*doublet_terms(cfg, a, b, contact), pull], cfg, wall)
-        A_start = 0.5 * (contact.contact_area(a) + contact.contact_area(b)) or 1.0
 
-        def lost(st: State, A_start=A_start):
+        def lost(st: State):
             A = 0.5 * (contact.contact_area(a) + contact.contact_area(b))
-            return Status.ok if A < cfg.dpa.detach_fraction * A_start else None
+            return Status.ok if A < cfg.dpa.detach_fraction * A0 else None
 
-        e = run_protocol(sim, st0, lost, max_time=st0.t + cfg.dpa.hold_time, progress=f"dpa F={F:g}")
+        series = None
+        if vtk and out is not None:
+            from cellshell.io import VTKSeries
+            series = VTKSeries(Path(out) / "vtk", f"force_{k}")
+        e = run_protocol(sim, st0, lost, max_time=st0.t + cfg.dpa.hold_time, progress=f"dpa F={F:g}",
+                         vtk=series, vtk_every=cfg.output.vtk_every, faces=faces,
+                         point_data=lambda st: {"velocity": st.v, "contact_area": contact.node_area})
         wall += e.wall_s
         st = e.state
         A_A, A_B = contact.contact_area(a), contact.contact_area(b)

@@ -5,7 +5,10 @@ surface ``ma.gap`` from the tip torus: centre at z_c = z_m − √((R + R_r + ga
 Protocol (Supporting Material, MA): ΔP ramps from 0 at dΔP/dt = ``ma.rate``; the aspirated
 length L_p is the tongue tip's distance past the mouth plane z_m (the torus' centre plane,
 where S30 starts to act); when L_p reaches R_p (the tongue is a hemisphere) the pressure is
-recorded as P_c, linearly interpolated between the two steps that bracket L_p = R_p. If ΔP
+recorded as P_c, linearly interpolated between the two steps that bracket L_p = R_p. With
+``ma.L_p_from: front`` L_p is measured from the pipette's front z_m − R_r instead (the tip face
+the cell meets; the paper does not say which, and the choice moves P_c by about 14 % for the
+Table 1 cell). If ΔP
 passes ``ma.P_max`` first, the status is ``not_reached``. The L_p(ΔP) curve is recorded every
 ``ma.record_every``.
 
@@ -56,17 +59,17 @@ def run(cfg, out: Path | None = None, vtk: bool = False) -> ExperimentResult:
     ma, dt = cfg.ma, cfg.solver.dt
     R_p = ma.R_p
     rows: list[tuple[float, float, float, float]] = []   # (t, ΔP, L_p, V/V* − 1) every record_every
-    last = {"t": -np.inf, "L_p": pip.aspirated_length(x), "dP": 0.0}   # last row time; last step's L_p, ΔP
+    last = {"t": -np.inf, "L_p": pip.aspirated_length(x, ma.L_p_from), "dP": 0.0}   # last row time; last step's L_p, ΔP
     event: dict[str, float] = {}
 
     def observe(st: State) -> None:
         if st.t - last["t"] >= ma.record_every - 1e-12:
-            rows.append((st.t, pip.dP, pip.aspirated_length(st.x), cell.volume(st.x) / cell.V_star - 1.0))
+            rows.append((st.t, pip.dP, pip.aspirated_length(st.x, ma.L_p_from), cell.volume(st.x) / cell.V_star - 1.0))
             last["t"] = st.t
 
     def stop(st: State):
         # called after each step: the pressure that acted during the step was pip.dP
-        L = pip.aspirated_length(st.x)
+        L = pip.aspirated_length(st.x, ma.L_p_from)
         dP = pip.dP
         if L >= R_p:
             # interpolate ΔP at L_p = R_p between the previous and this step
@@ -90,14 +93,14 @@ def run(cfg, out: Path | None = None, vtk: bool = False) -> ExperimentResult:
                        vtk=series, vtk_every=cfg.output.vtk_every, faces=cell.ref.faces,
                        point_data=lambda st: {"velocity": st.v}, progress="ma", started=started)
     st = end.state
-    rows.append((st.t, pip.dP, pip.aspirated_length(st.x), cell.volume(st.x) / cell.V_star - 1.0))
+    rows.append((st.t, pip.dP, pip.aspirated_length(st.x, ma.L_p_from), cell.volume(st.x) / cell.V_star - 1.0))
     curve = pd.DataFrame(rows, columns=["t", "dP", "L_p", "volume_error"])
     message = end.message
     if end.status == Status.not_reached and not message:
-        message = f"L_p = {pip.aspirated_length(st.x):.3g} µm < R_p = {R_p:g} µm at ΔP_max = {cfg.ma.P_max:g} kPa"
+        message = f"L_p = {pip.aspirated_length(st.x, ma.L_p_from):.3g} µm < R_p = {R_p:g} µm at ΔP_max = {cfg.ma.P_max:g} kPa"
     values = {
         "P_c": event.get("P_c", float("nan")),
-        "L_p": pip.aspirated_length(st.x),
+        "L_p": pip.aspirated_length(st.x, ma.L_p_from),
         "R_p": R_p,
         "steps": st.step,
         "sim_time": st.t,
