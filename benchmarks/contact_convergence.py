@@ -7,6 +7,8 @@ R_c_app and θ_app the apparent contact of the free surfaces, :func:`cellshell.e
   K = 100 kPa; fluid meshes kept even by ``mesh.tangential_stiffness`` = γ) with w/γ = 0.25, 1.0, 1.5, against two truncated spheres with the Young–Dupré
   angle cos θ = 1 − w/(2γ) and conserved volume (:func:`cellshell.theory.R_c_truncated_spheres`),
   sharp (h = 0) and at the law's range h (the Dugdale zone's line tension);
+  With ``-s contact.gamma_cc=...`` the reference is that of w + 2(γ − γ_cc) (the contact line's
+  balance 2γ·cos θ = 2γ_cc − w).
 * ``table1``: Table 1 doublets at w = 0.2 and 0.5 nN/µm; the reference is the finest mesh run.
 
 Run:  python benchmarks/contact_convergence.py [--case liquid|table1] [--vertices 642 2562]
@@ -59,6 +61,8 @@ def main() -> None:
                 cfg, Rc, app, end, wall, h = run(nv, args.model, r * 0.4, LIQUID + args.set,
                                                  args.max_time, args.window, args.rate)
                 R, w, g = cfg.cell.R, cfg.contact.w, cfg.cell.gamma
+                if cfg.contact.gamma_cc is not None:    # contact line: 2γ cos θ = 2γ_cc − w
+                    w = w + 2.0 * (g - cfg.contact.gamma_cc)
                 ref, ref_h = (float(R_c_truncated_spheres(R, w, g, hh)) for hh in (0.0, h))
                 theta = math.degrees(math.acos(1.0 - w / (2.0 * g)))
                 print(f"liquid w/γ={r:<5g} {nv:6d} vertices  h={h:.3f} µm  R_c={Rc:.3f} µm ({Rc / ref:.3f})  "

@@ -200,11 +200,6 @@ class PlaneContact:
         self.force = np.zeros(3)
         self.node_area = np.zeros(0)
 
-    def height(self, x) -> float:
-        """The plane's position along its normal (µm): (p0 − origin)·n_w."""
-        p0 = x[self.node] if self.node is not None else self.plane.p0
-        return float(np.dot(p0, self.plane.nw))
-
     def add(self, x, F, fb, t) -> None:
         pl = self.plane
         if self.node is not None:

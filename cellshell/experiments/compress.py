@@ -25,6 +25,7 @@ Thin-shell point-load theory for the small-load limit: :func:`cellshell.theory.r
 
 from __future__ import annotations
 
+import sys
 import time
 from pathlib import Path
 
@@ -91,6 +92,8 @@ def compress_one(cfg, seed, started, series=None):
         steady = end.status == Status.ok
         rows.append((float(F), gap, (2 * R - gap) / (2 * R), top.contact_area(), bottom.contact_area(),
                      float(top.force[2]), float(bottom.force[2]), steady, state.t))
+        print(f"[compress] F = {F:g} nN: Δz = {gap:.4f} µm, ε = {rows[-1][2]:.4f}"
+              f"{'' if steady else ' (not steady)'} at t = {state.t:.2f} s", file=sys.stderr, flush=True)
         if series is not None:
             series.write(state.t, state.x[:cell.n], cell.ref.faces, point_data={"velocity": state.v[:cell.n]})
         if not steady:
@@ -161,6 +164,11 @@ def run(cfg, out: Path | None = None, vtk: bool = False) -> ExperimentResult:
                                        "steady", "t"])
         df.insert(0, "rotation", k)
         frames.append(df)
+        if out is not None:                 # keep each finished orientation of a long run
+            from cellshell.io import column_units, write_parquet
+            part = pd.concat(frames, ignore_index=True)
+            write_parquet(part, Path(out) / "equilibria.parquet", column_units("equilibria", part.columns, UNITS),
+                          {"experiment": "compress", "table": "equilibria"})
         if st != Status.ok and status == Status.ok:
             status, message = st, f"rotation {k}: {msg}"
     table = pd.concat(frames, ignore_index=True)
