@@ -189,7 +189,8 @@ class AdhereConfig(_Section):
     gap: Quantity("um", ge=0) = _f(0.02, "initial surface separation (< contact.h0)")
     steady_rate: Quantity("1/s", gt=0) = _f(1e-3, "relative contact-area change per s counted as steady")
     window: Quantity("s", gt=0) = _f(
-        20.0, "time window over which the contact-area change is measured (longer than the front's plateaus)")
+        5.0, "time window over which the contact-area change is measured (contact.model: sphere needs 20, "
+             "longer than its front's plateaus)")
     min_time: Quantity("s", ge=0) = _f(1.0, "simulate at least this long")
     max_time: Quantity("s", gt=0) = _f(120.0, "simulated-time cap of the adhesion phase")
 

@@ -27,6 +27,6 @@ solver:
 adhere:
   gap: "20 nm"        # initial surface separation, inside the adhesive range h0 (supplement footnote 3)
   steady_rate: 1.0e-3 # 1/s, relative contact-area change per second counted as steady
-  window: 20.0        # s, over this window; longer than the plateaus of the front (up to 12 s, Table S2 at 2562)
+  window: 5.0         # s, over this window (the local law's front grows without plateaus; the sphere model needs 20)
   min_time: 1.0       # s, simulate at least this long
   max_time: 120.0     # s, simulated-time cap

@@ -16,7 +16,7 @@
 # Tension holds the front: with γ = 0.3 nN/µm the same doublet is steady at R_c0 = 2.75 µm and
 # F̄_s = 1.76.
 # The contact spreads through plateaus of up to 12 s (one mesh ring at a time), so the adhesion
-# phase must be steady over adhere.window = 20 s (the default) before the pull starts.
+# phase must be steady over adhere.window = 5 s (the default) before the pull starts.
 # The paper's rate is 0.25 nN/s. In the shell regime F_s is ~5 % higher at twice the rate
 # (cellshell/experiments/dpa.py); 0.5 nN/s halves the cost of the pull at that price.
 experiment: dpa

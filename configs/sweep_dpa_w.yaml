@@ -13,7 +13,7 @@ base: dpa.yaml                     # Table S3 + Table 1 cell, 2562 vertices
 set:
   dpa.rate: 0.25                   # nN/s, dF/dt (Table S2)
   solver.dt: "0.5 ms"              # Table S3: 1 ms, unstable at w = 0.1 (see above)
-  adhere.max_time: 60.0            # s (steady over adhere.window = 20 s)
+  adhere.max_time: 60.0            # s (steady over adhere.window = 5 s)
   adhere.steady_rate: 0.01         # 1/s
 axes:
   contact.w: {values: [0.1, 0.3, 0.5, 0.7, 0.9]}   # nN/µm

@@ -45,10 +45,11 @@ def test_doublet_without_adhesion_does_not_stick():
     assert res.values["A_c"] == 0 and res.status.value == "not_reached"
 
 
-def test_default_window_does_not_take_a_plateau_of_the_front_for_a_steady_contact():
-    """The front stops for up to 12 s between mesh rings (2562 vertices, Table S2): a contact
-    area that holds for 12 s and then jumps by a ring is not steady over the default window,
-    while a 2 s window ends the phase on the plateau."""
+def test_a_window_longer_than_a_plateau_does_not_end_on_it():
+    """The sphere model's front stops for up to 12 s between mesh rings (2562 vertices, Table S2):
+    a contact area that holds for 12 s and then jumps by a ring is not steady over a 20 s window
+    (what that model needs), while a 2 s window ends the phase on the plateau. The local law's
+    front grows without plateaus (docs/validation.md), hence the default of 5 s."""
     from types import SimpleNamespace
 
     from cellshell.config import AdhereConfig
@@ -68,9 +69,8 @@ def test_default_window_does_not_take_a_plateau_of_the_front_for_a_steady_contac
                 return clock["t"]
         return None
 
-    assert AdhereConfig().window == 20.0
     assert 2.0 < first_steady(2.0) < 13.0               # ends on the plateau
-    assert first_steady(AdhereConfig().window) > 13.0   # waits for the next ring to settle
+    assert first_steady(20.0) > 13.0                    # waits for the next ring to settle
 
 
 # s of adhesion, short of steady to keep the fixture short (about 6.5 min on 2 cores). The
