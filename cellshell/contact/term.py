@@ -42,17 +42,19 @@ def remove_rigid_residual(x, Fc) -> None:
     Fc[idx] -= m[:, None] * (f.sum(0) / M + np.cross(omega, r))
 
 
-def remove_tangential_residual(Fc, n) -> None:
+def remove_tangential_residual(Fc, n, nodes=None) -> None:
     """Remove in place the net force of wall forces Fc (N, 3) nN along the wall (normal n):
     Fc_i −= m_i f_t/Σm, m_i = |Fc_i|. A flat wall at rest pushes along its normal only; the
-    local law's face tractions sum to it only over the tiling (:func:`remove_rigid_residual`)."""
-    idx = np.flatnonzero(np.abs(Fc).sum(axis=1) > 0.0)
-    if len(idx) == 0:
-        return
+    local law's face tractions sum to it only over the tiling (:func:`remove_rigid_residual`).
+    ``nodes``: the only rows that can be nonzero (default: all)."""
+    idx = np.arange(len(Fc)) if nodes is None else np.asarray(nodes)
     f = Fc[idx]
     m = np.sqrt((f * f).sum(axis=1))
+    M = m.sum()
+    if M <= 0.0:
+        return
     s = f.sum(axis=0)
-    Fc[idx] -= (m / m.sum())[:, None] * (s - np.dot(s, n) * n)[None, :]
+    Fc[idx] -= (m / M)[:, None] * (s - np.dot(s, n) * n)[None, :]
 
 
 class CellCellContact:
@@ -223,8 +225,8 @@ class PlaneContact:
         if len(near):
             pl.add_contact(x, self.faces, kappa, self.E, self.nu, F=Fc, fric=fric,
                            node_area=self.node_area, node_normal=normal, faces_subset=near)
-        if pl.mode == MODE_LOCAL:
-            remove_tangential_residual(Fc, pl.nw)
+        if pl.mode == MODE_LOCAL and len(near):
+            remove_tangential_residual(Fc, pl.nw, np.unique(self.faces[near]))
         self.force = Fc.sum(axis=0)
         F += Fc
         if self.node is not None:

@@ -236,3 +236,19 @@ def test_sloping_zone_on_a_plane_pulls_with_its_line_force(ell):
             xa, fa, triangle_curvature(xa, fa), 100.0, 1 / 3, F=F)
         assert F[:, 0].sum() == pytest.approx(wedge_line_force(w, h, g0, Y), rel=2e-3)
         assert abs(F[:, 1].sum()) < 3e-3 * F[:, 0].sum()
+
+
+def test_tangential_residual_of_wall_forces_is_removed():
+    """A flat wall at rest pushes along its normal: the net tangential force goes, the normal
+    force and the rows without force stay."""
+    from cellshell.contact.term import remove_tangential_residual
+
+    rng = np.random.default_rng(2)
+    Fc = np.zeros((30, 3))
+    Fc[5:20] = rng.normal(size=(15, 3)) + [0.3, -0.2, 1.0]
+    n = np.array([0.0, 0.0, 1.0])
+    Fz = Fc[:, 2].sum()
+    remove_tangential_residual(Fc, n, np.arange(5, 20))
+    assert np.allclose(Fc.sum(axis=0)[:2], 0.0, atol=1e-12)
+    assert Fc[:, 2].sum() == pytest.approx(Fz)
+    assert not Fc[:5].any() and not Fc[20:].any()
