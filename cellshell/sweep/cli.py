@@ -317,7 +317,7 @@ def register(app: typer.Typer) -> None:
     @_one_line
     def plot_ma_cmd(
         directory: Annotated[Path, typer.Argument(metavar="DIR", help="Grid sweep folder.")],
-        level: Annotated[str, typer.Option("--level", help="Contour drawn on the slices.")] = "250 Pa",
+        level: Annotated[str, typer.Option("--level", help="Contour drawn on the slices ('none': no contour).")] = "250 Pa",
         field: Annotated[str, typer.Option("--field", help="Result column.")] = "P_c",
         out: Annotated[Path | None, typer.Option("--out", "-o", metavar="STEM",
                                                  help="Output path without suffix (default DIR/plots/ma_slices).")] = None,
@@ -326,7 +326,7 @@ def register(app: typer.Typer) -> None:
         from cellshell.plots import plot_ma
 
         try:
-            paths = plot_ma(directory, level=level, field=field, out=out)
+            paths = plot_ma(directory, level=None if level.strip().lower() == "none" else level, field=field, out=out)
         except _errors() as exc:
             _fail(str(exc))
         for p in paths:
