@@ -73,10 +73,10 @@ def test_a_window_longer_than_a_plateau_does_not_end_on_it():
     assert first_steady(20.0) > 13.0                    # waits for the next ring to settle
 
 
-# s of adhesion, short of steady to keep the fixture short (about 6.5 min on 2 cores). The
+# s of adhesion, short of steady to keep the fixture short (about 5.5 min on 2 cores). The
 # contacts grow monotonically: R_c_app / R_c(h) = 0.976 at 18 s (w/γ = 0.25, steady 1.000),
 # 0.974 at 16 s (1.0, steady 1.015), 0.962 at 14 s (1.5, steady 0.953); docs/validation.md
-LIQUID_MAX_TIME = {0.25: 20, 1.0: 20, 1.5: 14}
+LIQUID_MAX_TIME = {0.25: 18, 1.0: 16, 1.5: 14}
 
 
 def _liquid(ratio, g=0.4):

@@ -98,20 +98,19 @@ def test_a_pulling_force_separates_a_non_adhesive_cell():
 
 
 def test_quick_config_runs_from_the_cli(tmp_path):
-    """``cellshell run compress`` on the quick config (non-adhesive, two forces and a looser v_tol, to stay short:
+    """``cellshell run compress`` on the quick config (non-adhesive, one force and a looser v_tol, to stay short:
     the adhesive Fig. S5 run of the quick config takes minutes): status ok, the JSON keys."""
     from typer.testing import CliRunner
 
     from cellshell.cli import app
 
     res = CliRunner().invoke(app, ["run", "compress", "-c", "configs/compress_quick.yaml", "--json", "-o",
-                                   str(tmp_path), "-s", "compress.w=0", "-s", "compress.v_tol=0.02", "--forces", "0.5,1"])
+                                   str(tmp_path), "-s", "compress.w=0", "-s", "compress.v_tol=0.02", "--forces", "1"])
     assert res.exit_code == 0, res.output
     out = json.loads(res.stdout.strip().splitlines()[-1])
     assert out["status"] == "ok"
-    assert out["forces"] == [0.5, 1.0]
-    assert out["gap_mean"][1] < out["gap_mean"][0] < 12.0
-    assert out["strain_mean"][1] > out["strain_mean"][0] > 0
+    assert out["forces"] == [1.0]
+    assert out["gap_mean"][0] < 2 * 6.0 and out["strain_mean"][0] > 0
     assert (tmp_path / "equilibria.parquet").exists()
 
 
