@@ -47,7 +47,7 @@ def _keys_epilog() -> str:
 app = typer.Typer(
     name="cellshell",
     help="Cells as triangulated elastic, contractile shells (Smeets et al. 2019): micropipette and "
-         "dual pipette aspiration, compression between plates. " + UNITS_HELP,
+         "dual pipette aspiration, compression between plates, spreading on a plane. " + UNITS_HELP,
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
@@ -135,7 +135,7 @@ def _human_summary(summary: dict[str, Any], units: dict[str, str], out: Path) ->
     return "\n".join(lines)
 
 
-EXPERIMENT_HELP = "relax | ma | adhere | dpa | compress (or any registered experiment)."
+EXPERIMENT_HELP = "relax | ma | adhere | dpa | compress | spread (or any registered experiment)."
 OUT_HELP = "Output folder (default results/<experiment>-<timestamp>)."
 JSON_HELP = "Print exactly one JSON object (the result summary) on stdout; logs go to stderr."
 VTK_HELP = "Write VTK frames (.vtu + .pvd for ParaView, lengths in µm); frame spacing: output.vtk_every (s)."
