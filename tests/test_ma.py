@@ -18,8 +18,23 @@ def _P_c(overrides, path=QUICK):
     return res.values["P_c"]
 
 
-def _many(list_of_overrides, path=QUICK):
-    return Parallel(n_jobs=2)(delayed(_P_c)(o, path) for o in list_of_overrides)
+FINE = ["mesh.vertices=2562"]
+LIQUID = FINE + ["cell.E_c=0.1", "cell.gamma=0.9", "cell.eta_c=0.2", "ma.R_o=8", "ma.slow_fraction=0.7",
+                 "ma.slow_factor=0.05"]
+TRENDS = {"cell.E_c": (8.0, 15.0, 30.0), "cell.t_c": (0.15, 0.3, 0.6), "cell.gamma": (0.0, 0.4, 0.9)}
+
+
+@pytest.fixture(scope="module")
+def P_c():
+    """P_c (kPa) of every MA run of this module, in one pool of two workers (the longest first):
+    the liquid drop and a rotated pair at 2562 vertices, the trends and a half-rate ramp at 642
+    (the middle value of each trend is the quick config itself, run once)."""
+    runs = {"liquid": LIQUID, "fine": FINE, "fine_rotated": FINE + ["mesh.rotation_seed=1"],
+            "half_rate": ["ma.rate=0.0125"], "base": []}
+    for key, values in TRENDS.items():
+        runs[f"{key}={values[0]}"] = [f"{key}={values[0]}"]
+        runs[f"{key}={values[2]}"] = [f"{key}={values[2]}"]
+    return dict(zip(runs, Parallel(n_jobs=2)(delayed(_P_c)(o) for o in runs.values())))
 
 
 def test_wall_overlap_geometry():
@@ -64,7 +79,7 @@ def test_wall_force_and_drag_share_exactly_the_cell_area():
     assert np.all(np.linalg.eigvalsh(fb.diag) >= -1e-15)
 
 
-def test_liquid_drop_limit_follows_laplace():
+def test_liquid_drop_limit_follows_laplace(P_c):
     """E_c, k_b → 0, γ = 0.9: P_c = 2γ(1/R_p − 1/R_c) within 5% (R_c from the conserved volume).
 
     2562 vertices: the tip torus (R_r = 0.5 µm) must be resolved, which 642 vertices (edges of
@@ -76,28 +91,29 @@ def test_liquid_drop_limit_follows_laplace():
     bracket the instability independently: 0.19 kPa stays put at L_p ≈ 0.73 R_p, 0.215 kPa
     flows in (reference 0.2065 kPa).
     """
-    P = _P_c(["mesh.vertices=2562", "cell.E_c=0.1", "cell.gamma=0.9", "cell.eta_c=0.2", "ma.R_o=8",
-              "ma.slow_fraction=0.7", "ma.slow_factor=0.05"])
+    P = P_c["liquid"]
     P_ref = P_c_liquid_drop(0.9, 6.0, 3.5)
     assert abs(P / P_ref - 1) < 0.05, (P, P_ref)
 
 
-@pytest.mark.parametrize("key,values", [
-    ("cell.E_c", (8.0, 15.0, 30.0)),
-    ("cell.t_c", (0.15, 0.3, 0.6)),
-    ("cell.gamma", (0.0, 0.4, 0.9)),
-])
-def test_P_c_grows_with_stiffness_thickness_and_tension(key, values):
-    P = _many([[f"{key}={v}"] for v in values])
-    assert P[0] < P[1] < P[2], dict(zip(values, P))
+@pytest.mark.parametrize("key", list(TRENDS))
+def test_P_c_grows_with_stiffness_thickness_and_tension(P_c, key):
+    lo, mid, hi = TRENDS[key]
+    section, name = key.split(".")
+    assert getattr(getattr(load_config(QUICK), section), name) == mid     # "base" is the middle value
+    P = [P_c[f"{key}={lo}"], P_c["base"], P_c[f"{key}={hi}"]]
+    assert P[0] < P[1] < P[2], dict(zip(TRENDS[key], P))
 
 
-def test_rotation_and_ramp_rate_barely_change_P_c():
-    """Independent rotations: < 3%; half the ramp rate (quasi-static): < 2%. 2562 vertices."""
-    base = ["mesh.vertices=2562"]
-    P0, P_rot, P_half = _many([base, base + ["mesh.rotation_seed=1"], base + ["ma.rate=0.0125"]])
-    assert abs(P_rot / P0 - 1) < 0.03, (P0, P_rot)
-    assert abs(P_half / P0 - 1) < 0.02, (P0, P_half)
+def test_rotation_barely_changes_P_c(P_c):
+    """Independent rotations at 2562 vertices: < 3% (642 vertices, which do not resolve the tip
+    torus, differ by 7%: docs/validation.md)."""
+    assert abs(P_c["fine_rotated"] / P_c["fine"] - 1) < 0.03, (P_c["fine"], P_c["fine_rotated"])
+
+
+def test_half_the_ramp_rate_barely_changes_P_c(P_c):
+    """Quasi-static ramp: half the rate changes P_c by < 2% (642 vertices)."""
+    assert abs(P_c["half_rate"] / P_c["base"] - 1) < 0.02, (P_c["base"], P_c["half_rate"])
 
 
 @pytest.mark.parametrize("override,field", [

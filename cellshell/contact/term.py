@@ -10,7 +10,11 @@ contact axis, "nodes with zero contact area" of the DPA pull).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+
+from cellshell._numba import njit
 
 from cellshell.contact import ContactDetector, Plane, cell_contact, triangle_curvature
 from cellshell.contact.local_law import MODE_LOCAL
@@ -23,23 +27,56 @@ def mean_edge_length(mesh) -> float:
     return float(np.linalg.norm(mesh.vertices[e[:, 1]] - mesh.vertices[e[:, 0]], axis=1).mean())
 
 
+@njit
 def remove_rigid_residual(x, Fc) -> None:
     """Remove in place the net force and torque of internal forces Fc (N, 3) nN at x (N, 3) µm:
-    Fc_i −= m_i(f + ω × (x_i − x̄)), m_i = |Fc_i|, with f and ω such that Σ Fc = 0 and
-    Σ (x_i − x̄) × Fc_i = 0. The local law's pair forces balance over the tiling of a contact,
-    not pair by pair (:func:`cellshell.contact.local_law.add_face_forces`); their residual
-    would drive the rigid and rolling modes of a doublet, which a liquid cortex does not resist."""
-    idx = np.flatnonzero(np.abs(Fc).sum(1) > 0.0)
-    if len(idx) < 3:
+    Fc_i −= m_i(f + ω × (x_i − x̄)), m_i = |Fc_i|, x̄ the m-weighted centre, with f and ω such that
+    Σ Fc = 0 and Σ (x_i − x̄) × Fc_i = 0 (ω by least squares: collinear points leave the torque
+    about their line). The local law's pair forces balance over the tiling of a contact, not pair
+    by pair (:func:`cellshell.contact.local_law.add_face_forces`); their residual would drive the
+    rigid and rolling modes of a doublet, which a liquid cortex does not resist."""
+    n = Fc.shape[0]
+    m = np.zeros(n)
+    M = 0.0
+    nz = 0
+    fs = np.zeros(3)
+    c = np.zeros(3)
+    for i in range(n):
+        mi = math.sqrt(Fc[i, 0] ** 2 + Fc[i, 1] ** 2 + Fc[i, 2] ** 2)
+        if mi > 0.0:
+            m[i] = mi
+            M += mi
+            nz += 1
+            for d in range(3):
+                fs[d] += Fc[i, d]
+                c[d] += mi * x[i, d]
+    if nz < 3:
         return
-    f, r = Fc[idx], x[idx]
-    m = np.linalg.norm(f, axis=1)
-    M = m.sum()
-    r = r - (m[:, None] * r).sum(0) / M
-    I = np.einsum("i,ij,ik->jk", m, r, r)
-    I = np.trace(I) * np.eye(3) - I
-    omega = np.linalg.lstsq(I, np.cross(r, f).sum(0), rcond=None)[0]
-    Fc[idx] -= m[:, None] * (f.sum(0) / M + np.cross(omega, r))
+    for d in range(3):
+        c[d] /= M
+    I = np.zeros((3, 3))
+    tq = np.zeros((3, 1))
+    for i in range(n):
+        if m[i] == 0.0:
+            continue
+        r0, r1, r2 = x[i, 0] - c[0], x[i, 1] - c[1], x[i, 2] - c[2]
+        rr = r0 * r0 + r1 * r1 + r2 * r2
+        r = (r0, r1, r2)
+        for a in range(3):
+            for b in range(3):
+                I[a, b] += m[i] * ((rr if a == b else 0.0) - r[a] * r[b])
+        tq[0, 0] += r1 * Fc[i, 2] - r2 * Fc[i, 1]
+        tq[1, 0] += r2 * Fc[i, 0] - r0 * Fc[i, 2]
+        tq[2, 0] += r0 * Fc[i, 1] - r1 * Fc[i, 0]
+    om = np.linalg.lstsq(I, tq)[0][:, 0]
+    for i in range(n):
+        if m[i] == 0.0:
+            continue
+        r0, r1, r2 = x[i, 0] - c[0], x[i, 1] - c[1], x[i, 2] - c[2]
+        s = m[i]
+        Fc[i, 0] -= s * (fs[0] / M + om[1] * r2 - om[2] * r1)
+        Fc[i, 1] -= s * (fs[1] / M + om[2] * r0 - om[0] * r2)
+        Fc[i, 2] -= s * (fs[2] / M + om[0] * r1 - om[1] * r0)
 
 
 def remove_tangential_residual(Fc, n, nodes=None) -> None:
