@@ -13,8 +13,6 @@ case                                   κ      R_c0    F̄_s     rate nN/s
 E_c = 300 kPa, t_c = 2 µm (stiff)      31     3.19    2.027   1
 t_c = 2 µm (Table S2's thickest)       9.8    3.43    1.837   0.5
 t_c = 2 µm                             9.8    3.43    1.919   1
-t_c = 0.15 µm                          0.73   8.28    4.85    2
-t_c = 0.15 µm, γ = 0.3 nN/µm           0.73   7.33    3.57    2
 =====================================  =====  ======  ======  ==========
 
 * JKR–DMT band (1.5 ≤ F̄_s ≤ 2, 5 % for the mesh): the local law's per-pair pull-off is DMT's
@@ -24,9 +22,9 @@ t_c = 0.15 µm, γ = 0.3 nN/µm           0.73   7.33    3.57    2
 * Rate: F_s rises with the rate (the cortex viscosity lags): halving 1 → 0.5 nN/s lowers it by
   4.5 % at κ = 9.8; if the lag is linear in the rate, 0.25 nN/s (the paper's) lies 2.3 % above
   the zero-rate value (docs/validation.md).
-* Shell regime (κ = 0.73, t_c = 0.15 µm): F̄_s = 4.85 (> 2), 3.57 with γ = 0.3 nN/µm, measured
-  in docs/validation.md and not run here. The thin doublet spreads to R_c0 ≈ 0.8 R, and its
-  large contact makes a run take about 450 s, more than the CI budget leaves.
+* Shell regime (κ = 0.73, t_c = 0.15 µm): measured in docs/validation.md ("DPA test set-ups at
+  Δt = 1 ms") and not run here: the thin doublet spreads to R_c0 ≈ 0.8 R, and its large contact
+  makes a run take about 450 s, more than the CI budget leaves.
 """
 
 import pytest
