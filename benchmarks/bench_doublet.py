@@ -19,7 +19,6 @@ import numpy as np
 
 from cellshell.config import load_config
 from cellshell.experiments.adhere import setup_doublet
-from cellshell.solver.friction import FrictionBuilder
 from cellshell.solver.integrate import Simulation, State
 from cellshell.solver.pcg import pcg
 
@@ -50,7 +49,7 @@ def main() -> None:
     for _ in range(args.steps):
         x = st.x
         F = np.zeros_like(x)
-        fb = FrictionBuilder(len(x))
+        fb = sim.friction_builder(len(x))
         t0 = clk()
         a.add(x, F, fb, st.t)
         b.add(x, F, fb, st.t)

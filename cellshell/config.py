@@ -139,6 +139,14 @@ class SolverParams(_Section):
     """Overdamped time integration and conjugate gradient (Table S3)."""
 
     dt: Quantity("s", gt=0) = _f(0.001, "time step (Table S3: 1 ms)")
+    scheme: Literal["explicit", "implicit"] = _f(
+        "implicit", "explicit: forward Euler (S29); implicit: the volume and pipette-wall stiffness in the solve "
+                    "(stable at any dt)")
+    adaptive: bool = _f(False, "adapt the time step to the local error estimate (dt is then the first step)")
+    dx_tol: Quantity("um", gt=0) = _f(
+        2e-3, "adaptive dt: tolerated local error of a step, the largest node displacement error")
+    dt_min: Quantity("s", gt=0) = _f(1e-5, "adaptive dt: smallest step")
+    dt_max: Quantity("s", gt=0) = _f(0.05, "adaptive dt: largest step")
     F_res: Quantity("nN", gt=0) = _f(
         5e-5, "CG tolerance on the force residual (Table S3: 5 pN, too loose for the warm start: cellshell/solver/pcg.py)")
     max_cg_iter: int = Field(2000, gt=0, description="CG iteration cap per time step")
@@ -274,6 +282,10 @@ class Config(_Section):
         if not self.compress.forces:
             raise ValueError("compress.forces is empty; give at least one force in nN on the top plate "
                              "(e.g. compress.forces=[0, 1, 2] or --forces 0,1,2)")
+        s = self.solver
+        if s.adaptive and not s.dt_min <= s.dt_max:
+            raise ValueError(f"solver.dt_min = {s.dt_min * 1e3:g} ms must not exceed solver.dt_max = "
+                             f"{s.dt_max * 1e3:g} ms (the range of the adaptive time step)")
         if self.dpa.mode == "contact-radius" and not self.dpa.forces:
             raise ValueError("dpa.forces is empty; contact-radius mode needs at least one pulling force "
                              "in nN (e.g. dpa.forces=[0, 1, 2] or --forces 0,1,2)")

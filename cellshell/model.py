@@ -109,7 +109,8 @@ class Cell:
         }
 
     def add(self, x, F, fb, t) -> None:
-        """Simulation term: internal forces, liquid drag and cortex viscosity (fused kernel).
+        """Simulation term: internal forces, liquid drag and cortex viscosity (fused kernel), and
+        for a linearly implicit step (fb.h > 0) the rank-one stiffness of the volume term.
 
         Leaves this step's mixed areas A_i and ∂V/∂x_i for :meth:`geometry`."""
         m = self.material
@@ -124,6 +125,9 @@ class Cell:
                                    self.offset + self.n, F)
         self._geom = (x, A, gV)
         fb.add_pairs(self.edges, self.visc_blocks)
+        if fb.h > 0.0:
+            # linearly implicit volume term: h·∇²(½K(V − V*)²/V*) ≈ h·K/V*·∇V∇Vᵀ (S18)
+            fb.add_rank_one(gV, fb.h * m.K / self.V_star)
 
     def geometry(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Mixed areas A (N,) µm² and ∂V/∂x (N,3) µm² at x (global arrays; this cell's rows set).

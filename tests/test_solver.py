@@ -29,7 +29,7 @@ def test_friction_matrix_is_symmetric_positive_definite():
     # the block-form product equals the CSR product
     v = np.random.default_rng(1).standard_normal((L.n_nodes, 3))
     out = np.empty_like(v)
-    matvec(L.diag, L.pairs, L.blocks, v, out)
+    matvec(L.diag, L.pairs, L.blocks, L.lr_u, L.lr_c, v, out)
     np.testing.assert_allclose(out.ravel(), A @ v.ravel(), rtol=1e-12, atol=1e-14)
 
 

@@ -146,10 +146,13 @@ class Pipette:
         self._degree = np.bincount(c.edges.ravel() - c.offset, minlength=c.n).astype(np.float64)
 
     def add(self, x, F, fb, t) -> None:
+        """Wall force, drag and pressure; for a linearly implicit step (fb.h = Δt > 0) the wall's
+        normal stiffness h·k_p·A_i·n̂n̂ᵀ joins the normal drag (S31–S32; lumped at edge probes)."""
         A, gV = self.cell.geometry(x)
         c = self.cell
         pipette_forces(x, A, gV, c.offset, c.offset + c.n, c.edges, self._degree, self.R_p, self.R_r,
-                       self.z_m, self.R_o, self.k_p, self.lambda_n_p, self.lambda_t_p, self.dP, F, fb.diag)
+                       self.z_m, self.R_o, self.k_p, self.lambda_n_p + fb.h * self.k_p, self.lambda_t_p,
+                       self.dP, F, fb.diag)
 
     def aspirated_length(self, x: np.ndarray, origin: str = "mouth") -> float:
         """L_p: how far the tongue's tip is past the mouth plane z_m, the torus' centre plane

@@ -99,8 +99,8 @@ class CellCellContact:
 
     E_cc kPa and nu_cc: contact stiffness of each cell (Ê from S2); w nN/µm; h0 µm; lambda_n,
     lambda_t kPa·s/µm (S25); skin µm; quadrature "exact" | "gauss7" (:mod:`.pairs`); md_mode
-    "local" (:mod:`.local_law`, range h = max(h0, h0_edge·ℓ), ℓ the mean edge length, and the
-    contact stiffness implicit with step dt_stiff s) or "geometric" | "full" (sphere model,
+    "local" (:mod:`.local_law`, range h = max(h0, h0_edge·ℓ), ℓ the mean edge length, and with
+    ``implicit`` the contact stiffness linearly implicit with the step of the friction builder) or "geometric" | "full" (sphere model,
     range h0). Candidate pairs are searched within h0 + ``overlap`` (µm) for the sphere model
     (two overlapping spheres have interacting triangles up to δ apart) and within h + 2·b_max
     for the local law (b_max the largest cap height of the rounded triangles, re-evaluated at
@@ -120,7 +120,7 @@ class CellCellContact:
     def __init__(self, cells, E_cc: float, nu_cc: float, w: float, h0: float, lambda_n: float,
                  lambda_t: float, skin: float = 0.1, md_mode: str = "geometric", overlap: float = 0.5,
                  R_max: float = 1e3, quadrature: str = "exact", h0_edge: float = 0.0,
-                 dt_stiff: float = 0.0):
+                 implicit: bool = False):
         self.cells = cells
         self.faces = np.ascontiguousarray(np.concatenate([c.faces for c in cells]))
         self.face_body = np.concatenate([np.full(len(c.faces), b, np.int64) for b, c in enumerate(cells)])
@@ -136,7 +136,7 @@ class CellCellContact:
         self.edge = max(mean_edge_length(c.ref) for c in cells)
         # the range of the law: h0, or for the local law at least h0_edge mean edge lengths
         self.h = max(self.h0, float(h0_edge) * self.edge) if md_mode == "local" else self.h0
-        self.dt_stiff = float(dt_stiff) if md_mode == "local" else 0.0
+        self.implicit = bool(implicit) and md_mode == "local"
         # margin: the sphere model's discs reach triangles up to its spheres' overlap apart
         # (h0 + overlap); the local law's gap is that of the rounded triangles, whose caps reach
         # b beyond the flat ones, so it asks for h + 2·b_max (+ GUARD) at every step
@@ -148,14 +148,14 @@ class CellCellContact:
         self.stats = None
 
     @classmethod
-    def from_config(cls, cells, contact, dt: float = 0.0) -> "CellCellContact":
-        """From the ``contact`` section; dt (s) is the solver step of the implicit stiffness."""
+    def from_config(cls, cells, contact) -> "CellCellContact":
+        """From the ``contact`` section."""
         R_max = contact.R_max if contact.R_max is not None else cells[0].material.R
         local = contact.model == "local"
         return cls(cells, contact.E_cc, contact.nu_cc, contact.w, contact.h0, contact.lambda_n,
                    contact.lambda_t, contact.skin, md_mode="local" if local else "geometric",
                    R_max=R_max, quadrature=contact.quadrature, h0_edge=contact.h0_edge,
-                   dt_stiff=dt if contact.implicit else 0.0)
+                   implicit=contact.implicit)
 
     def candidates(self, x):
         """(pairs (P, 2), κ (F,) 1/µm): the candidate face pairs and the curvatures they need."""
@@ -179,7 +179,8 @@ class CellCellContact:
                                   self.w, self.h, self.lambda_n, self.lambda_t, F=Fc, fric=fb,
                                   node_area=self.node_area, node_normal=self.node_normal,
                                   md_mode=self.md_mode, kappa_min=self.kappa_min,
-                                  quadrature=self.quadrature, dt_stiff=self.dt_stiff,
+                                  quadrature=self.quadrature,
+                                  dt_stiff=fb.dt if (self.implicit and fb is not None) else 0.0,
                                   kappa_rep=self.kappa_rep)
         if self.md_mode == "local":
             remove_rigid_residual(x, Fc)
@@ -190,18 +191,18 @@ class CellCellContact:
         return float(self.node_area[cell.nodes].sum())
 
 
-def plane_law(contact, cell, w: float, dt: float) -> tuple[dict, float]:
+def plane_law(contact, cell, w: float) -> tuple[dict, float]:
     """Keyword arguments of :class:`cellshell.contact.Plane` for the law of a ``contact`` config
     section against a rigid plane with adhesion w (nN/µm), and the range h (µm) it uses: as for
     cell–cell contact, the local law's h = max(h0, h0_edge·ℓ) (ℓ the cell's mean edge length),
-    its stiffness implicit with the solver step dt (s)."""
+    its stiffness linearly implicit (``contact.implicit``)."""
     local = contact.model == "local"
     h = max(contact.h0, contact.h0_edge * mean_edge_length(cell.ref)) if local else contact.h0
     R_max = contact.R_max if contact.R_max is not None else cell.material.R
     return dict(w_background=w, h0=h, lambda_n=contact.lambda_n, lambda_t=contact.lambda_t,
                 md_mode="local" if local else "geometric", quadrature=contact.quadrature,
                 kappa_min=1e-3 if local else 1.0 / R_max, kappa_rep=1.0 / R_max,
-                dt_stiff=dt if (local and contact.implicit) else 0.0), h
+                implicit=local and contact.implicit), h
 
 
 class _ToPlateNode:
@@ -210,6 +211,7 @@ class _ToPlateNode:
 
     def __init__(self, fb, node: int):
         self.fb, self.node = fb, int(node)
+        self.dt = fb.dt
 
     def add_diag(self, nodes, blocks) -> None:
         nodes = np.asarray(nodes, np.int64)

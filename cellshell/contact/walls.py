@@ -275,6 +275,14 @@ def _zeros_like_outputs(N, F, node_area, node_normal):
             np.zeros((N, 3)) if node_normal is None else node_normal)
 
 
+def _stiffness_step(wall, fric) -> float:
+    """Step (s) by which the local law's normal stiffness joins the friction blocks: the
+    builder's Δt for an implicit wall of the local law (it only enters those blocks), else 0."""
+    if not wall.implicit or fric is None or wall.mode != md_mode_code("local"):
+        return 0.0
+    return float(fric.dt)
+
+
 class Plane:
     """Rigid plane through p0 (µm) with unit normal towards the cells; optional patches.
 
@@ -282,14 +290,15 @@ class Plane:
     in the plane frame (µm, nN/µm). w_background nN/µm (default 0). h0 µm; lambda_n, lambda_t
     kPa·s/µm (S25); md_mode "geometric" | "full" (see :mod:`.maugis_dugdale`) or "local" (see
     :mod:`.local_law`, h0 is then its range h); quadrature "exact" | "gauss7" (see
-    :mod:`.pairs`); dt_stiff s: step of the linearly implicit stiffness and kappa_rep 1/µm the
+    :mod:`.pairs`); implicit: the local law's normal stiffness joins the friction blocks
+    times the step ``fric.dt`` (s, the linearly implicit contact) and kappa_rep 1/µm the
     curvature floor of the repulsion (local law; 0 = none, kappa_min)."""
 
     def __init__(self, point, normal, patches=(), w_background=0.0, h0=0.05, lambda_n=0.0,
                  lambda_t=0.0, kappa_min=1e-3, md_mode="geometric", quadrature="exact",
-                 dt_stiff=0.0, kappa_rep=0.0):
+                 implicit=False, kappa_rep=0.0):
         self.mode = md_mode_code(md_mode)
-        self.dt_stiff, self.kappa_rep = float(dt_stiff), float(kappa_rep)
+        self.implicit, self.kappa_rep = bool(implicit), float(kappa_rep)
         self.quad = quadrature_code(quadrature)
         self.p0 = np.asarray(point, float).copy()
         nw = np.asarray(normal, float)
@@ -331,7 +340,7 @@ class Plane:
         _plane_kernel(x, faces, cand, kappa_face, face_E, face_nu, self.p0, self.nw, self.t1,
                       self.t2, self.w_background, self.ptype, self.pgeom, self.pw, self.h0,
                       self.lambda_n, self.lambda_t, self.kappa_min, self.kappa_rep, self.mode,
-                      self.quad, self.dt_stiff, F, node_area, node_normal, dn, db, out)
+                      self.quad, _stiffness_step(self, fric), F, node_area, node_normal, dn, db, out)
         if fric is not None:
             m = np.repeat(out[:, 0] > 0, 3)
             if m.any():
@@ -357,13 +366,13 @@ class Bead:
     """Rigid (or elastic) sphere of radius R µm centred at global node ``node``.
 
     E kPa (inf rigid), nu, w nN/µm, h0 µm, lambda_n/lambda_t kPa·s/µm; md_mode, quadrature and
-    dt_stiff as for :class:`Plane`."""
+    implicit as for :class:`Plane`."""
 
     def __init__(self, node, R, w=0.0, h0=0.05, E=math.inf, nu=0.0, lambda_n=0.0,
                  lambda_t=0.0, kappa_min=1e-3, md_mode="geometric", quadrature="exact",
-                 dt_stiff=0.0, kappa_rep=0.0):
+                 implicit=False, kappa_rep=0.0):
         self.mode = md_mode_code(md_mode)
-        self.dt_stiff, self.kappa_rep = float(dt_stiff), float(kappa_rep)
+        self.implicit, self.kappa_rep = bool(implicit), float(kappa_rep)
         self.quad = quadrature_code(quadrature)
         self.node, self.R = int(node), float(R)
         self.w, self.h0, self.E, self.nu = float(w), float(h0), float(E), float(nu)
@@ -382,7 +391,7 @@ class Bead:
         out = np.empty((P, 4))
         _bead_kernel(x, faces, cand, kappa_face, face_E, face_nu, self.node, self.R, self.E,
                      self.nu, self.w, self.h0, self.lambda_n, self.lambda_t, self.kappa_min,
-                     self.kappa_rep, self.mode, self.quad, self.dt_stiff, F, node_area,
+                     self.kappa_rep, self.mode, self.quad, _stiffness_step(self, fric), F, node_area,
                      node_normal, fp, fb, out)
         if fric is not None:
             m = np.repeat(out[:, 0] > 0, 3)

@@ -47,7 +47,7 @@ def setup_doublet(cfg):
     seed = cfg.mesh.rotation_seed
     xa = a.rest_positions(seed, center=(-(R + gap / 2), 0.0, 0.0))
     xb = b.rest_positions(None if seed is None else seed + 1, center=(R + gap / 2, 0.0, 0.0))
-    contact = CellCellContact.from_config([a, b], cfg.contact, cfg.solver.dt)
+    contact = CellCellContact.from_config([a, b], cfg.contact)
     return a, b, contact, np.vstack([xa, xb])
 
 

@@ -49,7 +49,7 @@ CHECK_EVERY = 20   # steps between equilibrium checks
 
 def plates_for(cfg, cell, x):
     """Lower (fixed) and upper (moving, on node cell.n) PlaneContact terms for the cell at x."""
-    kw, h = plane_law(cfg.contact, cell, cfg.compress.w, cfg.solver.dt)
+    kw, h = plane_law(cfg.contact, cell, cfg.compress.w)
     gap, c = cfg.compress.gap, cfg.contact
     lower = Plane([0.0, 0.0, x[:, 2].min() - gap], [0.0, 0.0, 1.0], **kw)
     upper = Plane([0.0, 0.0, x[:, 2].max() + gap], [0.0, 0.0, -1.0], **kw)

@@ -116,7 +116,7 @@ def pulloff(cfg, out: Path | None = None, vtk: bool = False) -> ExperimentResult
         if f > dpa.F_max:
             return Status.not_reached
         rate = dpa.rate * (dpa.slow_factor if A < dpa.slow_fraction * A0 else 1.0)
-        pull.F = f + rate * cfg.solver.dt
+        pull.F = f + rate * st.dt           # the load follows the step taken
         return None
 
     series = None

@@ -56,7 +56,7 @@ def run(cfg, out: Path | None = None, vtk: bool = False) -> ExperimentResult:
     started = time.perf_counter()
     cell, pip, x = setup(cfg)
     sim = Simulation.from_config([cell, pip], cfg.solver, wall_start=started)
-    ma, dt = cfg.ma, cfg.solver.dt
+    ma = cfg.ma
     R_p = ma.R_p
     rows: list[tuple[float, float, float, float]] = []   # (t, ΔP, L_p, V/V* − 1) every record_every
     last = {"t": -np.inf, "L_p": pip.aspirated_length(x, ma.L_p_from), "dP": 0.0}   # last row time; last step's L_p, ΔP
@@ -81,7 +81,7 @@ def run(cfg, out: Path | None = None, vtk: bool = False) -> ExperimentResult:
         if dP > ma.P_max:
             return Status.not_reached
         rate = ma.rate * (ma.slow_factor if L >= ma.slow_fraction * R_p else 1.0)
-        pip.dP = dP + rate * dt
+        pip.dP = dP + rate * st.dt           # ΔP = rate·t: the load follows the step taken
         return None
 
     series = None

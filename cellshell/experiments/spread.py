@@ -57,7 +57,7 @@ def run(cfg, out: Path | None = None, vtk: bool = False) -> ExperimentResult:
     cell = make_cell(cfg)
     x = cell.rest_positions(cfg.mesh.rotation_seed)
     x = x - [0.0, 0.0, x[:, 2].min() - sp.gap]
-    kw, h = plane_law(cfg.contact, cell, sp.w, cfg.solver.dt)
+    kw, h = plane_law(cfg.contact, cell, sp.w)
     plane = PlaneContact([cell], Plane([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], **kw), cfg.contact.E_cc,
                          cfg.contact.nu_cc)
     sim = Simulation.from_config([cell, plane], cfg.solver, wall_start=started)

@@ -13,6 +13,13 @@ free body) Λ is symmetric positive definite. :class:`FrictionBuilder` collects 
 one time step; :meth:`FrictionBuilder.build` concatenates them into a :class:`FrictionMatrix`
 that the numba PCG (:mod:`cellshell.solver.pcg`) applies without forming the 3N×3N CSR;
 :meth:`FrictionMatrix.to_csr` forms it for checks against scipy.
+
+Linearly implicit step (``solver.scheme: implicit``, :mod:`cellshell.solver.integrate`). The
+system solved is then (Λ + Δt·H)·v = F(x), H a positive semi-definite part of the Hessian of the
+stiff energies. The builder carries h = Δt (0 for the explicit scheme); a term adds h·H in the
+same block forms (node blocks, pair blocks) or, for the volume term, as a rank-one part
+c·u·uᵀ (c = h·K/V*, u = ∂V/∂x of one cell, S18), which the PCG applies matrix-free. The
+contact terms have their own switch (``contact.implicit``) and use the step ``dt``.
 """
 
 from __future__ import annotations
@@ -25,11 +32,19 @@ import scipy.sparse as sp
 
 @dataclass(frozen=True)
 class FrictionMatrix:
-    """Assembled block form of Λ. Shapes: diag (N,3,3), pairs (P,2) int64, blocks (P,3,3)."""
+    """Assembled block form of Λ (+ h·H). Shapes: diag (N,3,3), pairs (P,2) int64, blocks (P,3,3),
+    rank-one parts lr_u (M,N,3) with coefficients lr_c (M,): Λ += Σ_m lr_c[m]·u_m·u_mᵀ."""
 
     diag: np.ndarray
     pairs: np.ndarray
     blocks: np.ndarray
+    lr_u: np.ndarray | None = None
+    lr_c: np.ndarray | None = None
+
+    def __post_init__(self):
+        if self.lr_u is None:
+            object.__setattr__(self, "lr_u", np.zeros((0, self.diag.shape[0], 3)))
+            object.__setattr__(self, "lr_c", np.zeros(0))
 
     @property
     def n_nodes(self) -> int:
@@ -53,7 +68,10 @@ class FrictionMatrix:
                 vals.append(s * self.blocks.ravel())
         m = sp.coo_matrix(
             (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(3 * n, 3 * n)
-        )
+        ).tocsr()
+        for u, c in zip(self.lr_u, self.lr_c):
+            u = sp.csr_matrix(u.reshape(-1, 1))
+            m = m + c * (u @ u.T)
         return m.tocsr()
 
 
@@ -64,10 +82,14 @@ class FrictionBuilder:
     pair blocks are appended with :meth:`add_pairs`. All blocks in kPa·s·µm² / µm = nN·s/µm.
     """
 
-    def __init__(self, n_nodes: int):
+    def __init__(self, n_nodes: int, dt: float = 0.0, implicit: bool = False):
         self.diag = np.zeros((n_nodes, 3, 3))
+        self.dt = float(dt)                        # s: the step being taken (0: none)
+        self.h = self.dt if implicit else 0.0      # s: the cell terms' implicit step (solver.scheme)
         self._pairs: list[np.ndarray] = []
         self._blocks: list[np.ndarray] = []
+        self._lr_u: list[np.ndarray] = []
+        self._lr_c: list[float] = []
 
     def add_diag(self, nodes: np.ndarray, blocks: np.ndarray) -> None:
         """D_i += blocks for i in nodes. nodes (M,) int, blocks (M,3,3) symmetric PSD."""
@@ -83,6 +105,14 @@ class FrictionBuilder:
             self._pairs.append(pairs)
             self._blocks.append(blocks)
 
+    def add_rank_one(self, u: np.ndarray, c: float) -> None:
+        """Λ += c·u·uᵀ for u (N,3) (a copy is kept) and c ≥ 0 in nN·s/µm per (unit of u)²."""
+        if c < 0.0:
+            raise ValueError("a rank-one part must be positive semi-definite (c >= 0)")
+        if c > 0.0:
+            self._lr_u.append(np.array(u, dtype=np.float64))
+            self._lr_c.append(float(c))
+
     def build(self) -> FrictionMatrix:
         if self._pairs:
             pairs = np.concatenate(self._pairs) if len(self._pairs) > 1 else self._pairs[0]
@@ -90,4 +120,6 @@ class FrictionBuilder:
         else:
             pairs = np.zeros((0, 2), np.int64)
             blocks = np.zeros((0, 3, 3))
+        if self._lr_u:
+            return FrictionMatrix(self.diag, pairs, blocks, np.stack(self._lr_u), np.array(self._lr_c))
         return FrictionMatrix(self.diag, pairs, blocks)

@@ -17,6 +17,22 @@ the contact itself barely moves; at Δt = 0.5 ms it stays below 0.02 µm/s to 7 
 overdamped system never does this, so :class:`Simulation` raises :class:`Diverged` once the
 velocity field has reversed (v·v_prev < −½|v||v_prev|) for ``CHATTER_STEPS`` consecutive
 steps.
+
+Linearly implicit step (``scheme = "implicit"``). One Newton step of backward Euler from x:
+(Λ + Δt·H)·v = F(x), x ← x + Δt·v, with H the positive semi-definite part of the Hessian that
+the terms supply (:class:`FrictionBuilder`, h = Δt): the volume term's rank-one K/V*·∇V∇Vᵀ (S18)
+and the pipette wall's k_p·A_i·n̂n̂ᵀ (S31). The stiffest mode of a lone cell is its volume mode,
+rate K/V*·∇Vᵀ Λ⁻¹ ∇V: 1.3·10³ s⁻¹ for Table S1 (explicit limit Δt < 1.5 ms) and 3·10³ s⁻¹ for a
+nearly liquid cortex (E_c = 0.05 kPa, t_c = 0.1 µm, γ = 0.9 nN/µm: limit 0.65 ms, below Table
+S1's 0.75 ms); without it the fastest mode of the Table S1 range is slower than 120 s⁻¹
+(docs/validation.md, "Stiff modes"). A mode treated implicitly decays for every Δt, so the
+step is then limited by accuracy up to Δt ≈ 2/120 s.
+
+Adaptive step (``adaptive``). The local error of the step that led to x_n is estimated by its
+difference from the trapezoidal step, e_n = ½·Δt_{n−1}·max_i |v_n,i − v_{n−1,i}| (µm), and the
+next step is Δt_{n+1} = Δt_n·clip(0.9·√(dx_tol/e_n), ½, 2), kept within [dt_min, dt_max]
+(error-per-step control without rejection: the implicit step stays stable when an estimate
+comes late, and a protocol's load follows the step actually taken, ``State.dt``).
 """
 
 from __future__ import annotations
@@ -48,12 +64,14 @@ class Term(Protocol):
 
 @dataclass(frozen=True)
 class State:
-    """Positions x (N,3) µm, last velocities v (N,3) µm/s, time t s, step count."""
+    """Positions x (N,3) µm, last velocities v (N,3) µm/s, time t s, step count, and the size dt
+    (s) of the step that led here (0 for an initial state)."""
 
     x: np.ndarray
     v: np.ndarray
     t: float = 0.0
     step: int = 0
+    dt: float = 0.0
     cg_iters: int = 0
     residual: float = 0.0
 
@@ -64,12 +82,19 @@ class State:
 
 @dataclass
 class Simulation:
-    """Force terms + solver settings. dt s, F_res nN, v_max µm/s, wall_timeout s (or None),
-    counted from ``wall_start`` (a ``time.perf_counter()`` value; default: construction), so
-    that the phases of one run can share one budget."""
+    """Force terms + solver settings. dt s (the next step's size), scheme "explicit" |
+    "implicit", F_res nN, v_max µm/s, wall_timeout s (or None), counted from ``wall_start`` (a
+    ``time.perf_counter()`` value; default: construction), so that the phases of one run can
+    share one budget; adaptive with dx_tol µm and dt_min, dt_max s. ``error`` µm: the last
+    local-error estimate (adaptive only)."""
 
     terms: list
     dt: float
+    scheme: str = "implicit"
+    adaptive: bool = False
+    dx_tol: float = 2e-3
+    dt_min: float = 1e-5
+    dt_max: float = 0.05
     F_res: float = 5e-3
     max_cg_iter: int = 2000
     v_max: float = 1e3
@@ -77,10 +102,15 @@ class Simulation:
     wall_start: float = field(default_factory=time.perf_counter, repr=False)
     timings: dict = field(default_factory=lambda: {"forces": 0.0, "pcg": 0.0}, repr=False)
     reversals: int = field(default=0, repr=False)
+    error: float = field(default=0.0, repr=False)
+
+    def friction_builder(self, n_nodes: int) -> FrictionBuilder:
+        """An empty builder for this step: Δt, and whether the cell terms are implicit."""
+        return FrictionBuilder(n_nodes, dt=self.dt, implicit=self.scheme == "implicit")
 
     def forces_and_friction(self, x: np.ndarray, t: float) -> tuple[np.ndarray, FrictionMatrix]:
         F = np.zeros_like(x)
-        fb = FrictionBuilder(len(x))
+        fb = self.friction_builder(len(x))
         for term in self.terms:
             term.add(x, F, fb, t)
         return F, fb.build()
@@ -99,7 +129,8 @@ class Simulation:
         return v, it, res
 
     def step(self, state: State) -> State:
-        """One forward-Euler step x(t + Δt) = x(t) + Δt·v(t) (S29)."""
+        """One step x(t + Δt) = x(t) + Δt·v: forward Euler (S29) with Λ·v = F(x), or linearly
+        implicit with (Λ + Δt·H)·v = F(x) (``scheme = "implicit"``; H below)."""
         if self.wall_timeout is not None and time.perf_counter() - self.wall_start > self.wall_timeout:
             raise WallTimeout(f"wall-clock limit of {self.wall_timeout:g} s reached at t = {state.t:.4g} s")
         v, it, res = self.velocities(state)
@@ -107,8 +138,19 @@ class Simulation:
         if vmax > self.v_max:
             raise Diverged(f"node speed {vmax:.3g} µm/s exceeds v_max = {self.v_max:g} µm/s at t = {state.t:.4g} s")
         self._check_reversal(v, state, vmax)
-        return replace(state, x=state.x + self.dt * v, v=v, t=state.t + self.dt, step=state.step + 1,
+        dt = self.dt
+        if self.adaptive:
+            self._adapt(v, state)
+        return replace(state, x=state.x + dt * v, v=v, t=state.t + dt, step=state.step + 1, dt=dt,
                        cg_iters=it, residual=res)
+
+    def _adapt(self, v: np.ndarray, state: State) -> None:
+        """Choose the next step from the local error of the step that led to ``state``."""
+        if state.dt <= 0.0 or state.v.shape != v.shape:
+            return
+        self.error = err = 0.5 * state.dt * float(np.sqrt(((v - state.v) ** 2).sum(axis=1)).max())
+        factor = 2.0 if err <= 0.0 else min(2.0, max(0.5, 0.9 * np.sqrt(self.dx_tol / err)))
+        self.dt = min(self.dt_max, max(self.dt_min, self.dt * factor))
 
     def _check_reversal(self, v: np.ndarray, state: State, vmax: float) -> None:
         """Count consecutive steps whose velocity field reverses; raise after CHATTER_STEPS."""
@@ -118,10 +160,13 @@ class Simulation:
         if self.reversals >= CHATTER_STEPS:
             raise Diverged(f"period-2 oscillation: the velocities reversed at every step for {CHATTER_STEPS} "
                            f"steps (max speed {vmax:.3g} µm/s) at t = {state.t:.4g} s; solver.dt = "
-                           f"{self.dt * 1e3:g} ms is too large for the stiffest mode, reduce it")
+                           f"{self.dt * 1e3:g} ms is too large for the stiffest mode, reduce it"
+                           + (" or use solver.scheme=implicit" if self.scheme == "explicit" else ""))
 
     @classmethod
     def from_config(cls, terms: list, solver, **kw) -> "Simulation":
-        """From a ``cellshell.config`` solver section (dt, F_res, max_cg_iter, v_max, wall_timeout)."""
-        return cls(terms=terms, dt=solver.dt, F_res=solver.F_res, max_cg_iter=solver.max_cg_iter,
+        """From a ``cellshell.config`` solver section (dt, scheme, adaptive and its dx_tol, dt_min,
+        dt_max, F_res, max_cg_iter, v_max, wall_timeout)."""
+        return cls(terms=terms, dt=solver.dt, scheme=solver.scheme, adaptive=solver.adaptive,
+                   dx_tol=solver.dx_tol, dt_min=solver.dt_min, dt_max=solver.dt_max, F_res=solver.F_res, max_cg_iter=solver.max_cg_iter,
                    v_max=solver.v_max, wall_timeout=solver.wall_timeout, **kw)

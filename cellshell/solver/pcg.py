@@ -22,8 +22,16 @@ from cellshell.solver.friction import FrictionMatrix
 
 
 @njit
-def matvec(diag, pairs, blocks, v, out):
-    """out = Λ·v for Λ in block form (see cellshell.solver.friction)."""
+def _dot(a, b):
+    s = 0.0
+    for i in range(a.shape[0]):
+        s += a[i, 0] * b[i, 0] + a[i, 1] * b[i, 1] + a[i, 2] * b[i, 2]
+    return s
+
+
+@njit
+def matvec(diag, pairs, blocks, lr_u, lr_c, v, out):
+    """out = Λ·v for Λ in block form plus rank-one parts Σ c_m u_m u_mᵀ (cellshell.solver.friction)."""
     n = diag.shape[0]
     for i in range(n):
         for a in range(3):
@@ -37,6 +45,11 @@ def matvec(diag, pairs, blocks, v, out):
             y = blocks[p, a, 0] * d0 + blocks[p, a, 1] * d1 + blocks[p, a, 2] * d2
             out[i, a] += y
             out[j, a] -= y
+    for m in range(lr_c.shape[0]):
+        s = lr_c[m] * _dot(lr_u[m], v)
+        for i in range(n):
+            for a in range(3):
+                out[i, a] += s * lr_u[m, i, a]
 
 
 @njit
@@ -97,19 +110,13 @@ def _maxabs(r):
 
 
 @njit
-def _dot(a, b):
-    s = 0.0
-    for i in range(a.shape[0]):
-        s += a[i, 0] * b[i, 0] + a[i, 1] * b[i, 1] + a[i, 2] * b[i, 2]
-    return s
-
-
-@njit
-def pcg_kernel(diag, pairs, blocks, b, v0, tol, max_iter):
-    """Solve Λv = b; returns (v, iterations, max residual). v0 is the warm start."""
+def pcg_kernel(diag, pairs, blocks, lr_u, lr_c, b, v0, tol, max_iter):
+    """Solve Λv = b; returns (v, iterations, max residual). v0 is the warm start. The
+    preconditioner inverts the node blocks of the block part only (the rank-one parts add one
+    isolated eigenvalue each, which CG resolves in about one iteration)."""
     v = v0.copy()
     r = np.empty_like(b)
-    matvec(diag, pairs, blocks, v, r)
+    matvec(diag, pairs, blocks, lr_u, lr_c, v, r)
     for i in range(b.shape[0]):
         for a in range(3):
             r[i, a] = b[i, a] - r[i, a]
@@ -125,7 +132,7 @@ def pcg_kernel(diag, pairs, blocks, b, v0, tol, max_iter):
     it = 0
     while it < max_iter:
         it += 1
-        matvec(diag, pairs, blocks, p, q)
+        matvec(diag, pairs, blocks, lr_u, lr_c, p, q)
         pq = _dot(p, q)
         if pq <= 0.0 or not np.isfinite(pq):
             return v, it, np.inf
@@ -155,5 +162,5 @@ def pcg(L: FrictionMatrix, F: np.ndarray, v0: np.ndarray | None = None, F_res: f
     """
     if v0 is None:
         v0 = np.zeros_like(F)
-    return pcg_kernel(L.diag, L.pairs, L.blocks, np.ascontiguousarray(F), np.ascontiguousarray(v0),
+    return pcg_kernel(L.diag, L.pairs, L.blocks, L.lr_u, L.lr_c, np.ascontiguousarray(F), np.ascontiguousarray(v0),
                       float(F_res), int(max_iter))

@@ -193,7 +193,7 @@ def _term_and_reference(x, cells, cfg, margin):
     """Forces of the CellCellContact term at x, and of the same law over pairs within margin µm."""
     from cellshell.contact.term import CellCellContact, remove_rigid_residual
 
-    term = CellCellContact.from_config(cells, cfg.contact, cfg.solver.dt)
+    term = CellCellContact.from_config(cells, cfg.contact)
     F = np.zeros_like(x)
     term.add(x, F, None, 0.0)
     kap = triangle_curvature(x, term.faces)
