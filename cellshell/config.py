@@ -144,7 +144,7 @@ class SolverParams(_Section):
                     "(stable at any dt)")
     adaptive: bool = _f(False, "adapt the time step to the local error estimate (dt is then the first step)")
     dx_tol: Quantity("um", gt=0) = _f(
-        2e-3, "adaptive dt: tolerated local error of a step, the largest node displacement error")
+        1e-4, "adaptive dt: tolerated local error of a step, the largest node displacement error (0.1 nm)")
     dt_min: Quantity("s", gt=0) = _f(1e-5, "adaptive dt: smallest step")
     dt_max: Quantity("s", gt=0) = _f(0.05, "adaptive dt: largest step")
     F_res: Quantity("nN", gt=0) = _f(

@@ -11,14 +11,14 @@ from cellshell.theory import R_c_truncated_spheres
 # liquid limit at 642 vertices: the apparent contact radius against the truncated spheres at the
 # law's range h (one edge, 0.9 µm); 3 % is the bound the issue asks of 2562 vertices, the steep
 # contact (76°) meets 7 % at 642 (docs/validation.md)
-TOL_642 = {0.25: 0.03, 1.5: 0.07}
+TOL_642 = {0.25: 0.03, 1.0: 0.03, 1.5: 0.07}
 
 
 def _adhere(w):
     # Table S2 doublets with its thickest cortex (t_c = 2 µm, κ = 9.8 at w = 0.25 nN/µm): they
     # settle within seconds (the soft Table 1 doublets spread for 10–25 s: docs/validation.md);
     # a 2 s steadiness window, as the local law's front advances without plateaus
-    cfg = load_config("configs/dpa_fig3_quick.yaml", ["cell.t_c=2.0", f"contact.w={w}", "solver.dt=1 ms",
+    cfg = load_config("configs/dpa_fig3_quick.yaml", ["cell.t_c=2.0", f"contact.w={w}", "solver.adaptive=true",
                                                       "adhere.max_time=10", "adhere.window=2",
                                                       "adhere.steady_rate=0.01"])
     return run_experiment("adhere", cfg)
@@ -77,32 +77,30 @@ def test_a_window_longer_than_a_plateau_does_not_end_on_it():
     assert first_steady(20.0) > 13.0                    # waits for the next ring to settle
 
 
-# s of adhesion, short of steady to keep the fixture short; Δt = 1 ms, twice what these soft
-# cells were run at before (R_c_app at 2 s within 0.03 % of Δt = 0.5 ms; 2 ms diverges). The
-# contacts grow monotonically: R_c_app / R_c(h) = 0.976 at 18 s (w/γ = 0.25, steady 1.000) and
-# 0.962 at 14 s (1.5, steady 0.953); w/γ = 1.0 (0.974 at 16 s, steady 1.015) lies between these
-# corners of the range and is left to docs/validation.md
-LIQUID_MAX_TIME = {0.25: 18, 1.5: 14}
+# to the steady contact with the adaptive step (steps up to 50 ms: R_c_app at 2 s within 0.5 %
+# of Δt = 1 ms, docs/validation.md): R_c_app / R_c(h) = 1.000 at 41 s (w/γ = 0.25), 1.014 at
+# 34 s (1.0) and 0.960 at 21 s (1.5)
 
 
 def _liquid(ratio, g=0.4):
     cfg = load_config("configs/adhere_quick.yaml", [
-        "cell.E_c=0.01", "cell.K=100", f"cell.gamma={g}", f"contact.w={ratio * g}", "solver.dt=1 ms",
-        f"mesh.tangential_stiffness={g}",
-        f"adhere.max_time={LIQUID_MAX_TIME[ratio]}", "adhere.window=10", "adhere.steady_rate=5e-4"])
-    v = run_experiment("adhere", cfg).values
+        "cell.E_c=0.01", "cell.K=100", f"cell.gamma={g}", f"contact.w={ratio * g}", "solver.adaptive=true",
+        f"mesh.tangential_stiffness={g}", "adhere.max_time=60", "adhere.window=10", "adhere.steady_rate=5e-4"])
+    res = run_experiment("adhere", cfg)
+    assert res.status.value == "ok", res.summary()            # steady
+    v = res.values
     R, w = cfg.cell.R, cfg.contact.w
     return v["R_c_app"], float(R_c_truncated_spheres(R, w, g, v["h"])), float(R_c_truncated_spheres(R, w, g))
 
 
 @pytest.fixture(scope="module")
 def liquid():
-    ratios = (0.25, 1.5)                      # one job per core
+    ratios = (1.0, 1.5, 0.25)
     return dict(zip(ratios, Parallel(n_jobs=2)(delayed(_liquid)(r) for r in ratios)))
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("ratio", [0.25, 1.5])
+@pytest.mark.parametrize("ratio", [0.25, 1.0, 1.5])
 def test_liquid_doublet_reaches_truncated_spheres(liquid, ratio):
     """Two tension-only cells (E_c·t_c = 0.75 % of γ, bending negligible; their fluid meshes
     kept even by tangential springs, ``mesh.tangential_stiffness`` = γ) adhere to two truncated

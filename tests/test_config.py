@@ -149,6 +149,10 @@ def test_unit_strings_give_the_same_canonical_dict():
     ({"cell": {"E_c": float("inf")}}, ["cell.E_c: got inf, which is not a finite number", "kPa"]),
     ({"cell": {"gamma": "nan"}}, ["cell.gamma: got 'nan', which is not a finite number", "nN/µm"]),
     ({"mesh": {"tangential_stiffness": -0.1}}, ["mesh.tangential_stiffness", ">= 0"]),
+    ({"solver": {"scheme": "rk4"}}, ["solver.scheme: got 'rk4'; expected 'explicit' or 'implicit'"]),
+    ({"solver": {"dx_tol": 0}}, ["solver.dx_tol: got 0; expected a length in µm > 0"]),
+    ({"solver": {"adaptive": True, "dt_min": "10 ms", "dt_max": "5 ms"}},
+     ["solver.dt_min = 10 ms must not exceed solver.dt_max = 5 ms"]),
 ])
 def test_config_errors_are_one_clear_line(data, words):
     with pytest.raises(ConfigError) as err:

@@ -2,29 +2,30 @@
 
 Table S2 doublets (R = 10 µm, E_c = E_cc = 30 kPa, w = 0.25 nN/µm) at 642 vertices with the
 default local contact law (range h = one edge, 1.5 µm here: docs/validation.md, Contact) and
-the CG tolerance of the config, 0.05 pN (see cellshell/solver/pcg.py for why not 5 pN), at
-Δt = 1 ms, twice Table S2's: the κ = 9.8 doublet at 0.5 nN/s reads F̄_s = 1.8374 against
-1.8372 at 0.5 ms (docs/validation.md, "DPA test set-ups"). Measured at 642 vertices (the
-values illustrate what the tests bound; the bounds are theory's):
+the CG tolerance of the config, 0.05 pN (see cellshell/solver/pcg.py for why not 5 pN), with
+the adaptive step (solver.adaptive, dx_tol = 0.1 nm), which one run checks against Table S2's
+fixed step. Measured at 642 vertices (the values illustrate what the tests bound; the bounds
+are theory's):
 
-=====================================  =====  ======  ======  ==========
-case                                   κ      R_c0    F̄_s     rate nN/s
-=====================================  =====  ======  ======  ==========
-E_c = 300 kPa, t_c = 2 µm (stiff)      31     3.19    2.027   1
-t_c = 2 µm (Table S2's thickest)       9.8    3.43    1.837   0.5
-t_c = 2 µm                             9.8    3.43    1.919   1
-=====================================  =====  ======  ======  ==========
+===========================================  =====  ======  ======  ==========
+case                                         κ      R_c0    F̄_s     rate nN/s
+===========================================  =====  ======  ======  ==========
+E_c = 300 kPa, t_c = 2 µm (stiff)            31     3.19    2.03    1
+t_c = 2 µm (Table S2's thickest)             9.8    3.43    1.792   0.25
+t_c = 2 µm                                   9.8    3.43    1.844   0.5
+t_c = 2 µm, fixed Δt = 1 ms                  9.8    3.43    1.837   0.5
+t_c = 0.15 µm                                0.73   9.09    3.46    0.5
+t_c = 0.15 µm, γ = 0.3 nN/µm                 0.73   7.58    2.95    1
+===========================================  =====  ======  ======  ==========
 
 * JKR–DMT band (1.5 ≤ F̄_s ≤ 2, 5 % for the mesh): the local law's per-pair pull-off is DMT's
-  (σ0 = w/h is small at this range), so the stiff cortex reads 2.03 even at 1 nN/s; Table
-  S2's thickest cortex (κ = 9.8) lies in the band at 0.5 nN/s and so does its zero-rate
-  extrapolate 2F̄_s(0.5) − F̄_s(1) = 1.755.
-* Rate: F_s rises with the rate (the cortex viscosity lags): halving 1 → 0.5 nN/s lowers it by
-  4.5 % at κ = 9.8; if the lag is linear in the rate, 0.25 nN/s (the paper's) lies 2.3 % above
-  the zero-rate value (docs/validation.md).
-* Shell regime (κ = 0.73, t_c = 0.15 µm): measured in docs/validation.md ("DPA test set-ups at
-  Δt = 1 ms") and not run here: the thin doublet spreads to R_c0 ≈ 0.8 R, and its large contact
-  makes a run take about 450 s, more than the CI budget leaves.
+  (σ0 = w/h is small at this range), so the stiff cortex reads 2.03; Table S2's thickest
+  cortex (κ = 9.8) lies in the band at the paper's 0.25 nN/s and so does its zero-rate
+  extrapolate 2F̄_s(0.25) − F̄_s(0.5) = 1.74.
+* Rate: F_s rises with the rate (the cortex viscosity lags): doubling 0.25 → 0.5 nN/s raises
+  it by 2.9 % at κ = 9.8, and 0.5 → 1 nN/s by 20 % at κ = 0.73 (docs/validation.md), so the
+  shell-regime values are upper bounds of the quasi-static ones.
+* Shell regime: F̄_s > 2 at κ = 0.73, lowered by tension.
 """
 
 import pytest
@@ -35,7 +36,9 @@ from cellshell.experiments import run_experiment
 from cellshell.theory import F_s_norm
 
 FIG3 = "configs/dpa_fig3_quick.yaml"
-COMMON = ["solver.dt=1 ms", "dpa.rate=0.5", "adhere.max_time=10", "adhere.steady_rate=0.01", "adhere.window=2"]
+COMMON = ["solver.adaptive=true", "dpa.rate=0.5", "adhere.max_time=10", "adhere.steady_rate=0.01",
+          "adhere.window=2"]
+THIN = ["cell.t_c=0.15", "adhere.max_time=60"]     # the thin doublets spread for ~8 s
 BAND = (1.5 * 0.95, 2.0 * 1.05)          # JKR … DMT, 5 % for the 642-vertex mesh
 
 
@@ -48,9 +51,13 @@ def _dpa(overrides):
 @pytest.fixture(scope="module")
 def runs():
     cases = {                             # the longest first: the two workers end together
+        "thick_fixed": ["cell.t_c=2.0", "solver.adaptive=false", "solver.dt=1 ms"],
+        "thin": THIN,
+        "thin_tension": THIN + ["cell.gamma=0.3", "dpa.rate=1.0"],
+        "thick_slow": ["cell.t_c=2.0", "dpa.rate=0.25"],
         "thick": ["cell.t_c=2.0"],
+        "thick_tight": ["cell.t_c=2.0", "solver.dx_tol=5e-5"],
         "stiff": ["cell.t_c=2.0", "cell.E_c=300", "dpa.rate=1.0"],
-        "thick_fast": ["cell.t_c=2.0", "dpa.rate=1.0"],
     }
     out = Parallel(n_jobs=2)(delayed(_dpa)(o) for o in cases.values())
     return dict(zip(cases, out))
@@ -64,10 +71,18 @@ def test_thick_stiff_cortex_lies_between_jkr_and_dmt(runs):
 
 
 def test_table_s2_thickest_cortex_lies_between_jkr_and_dmt(runs):
-    """At the ramp of 0.5 nN/s and extrapolated to zero rate from 1 and 0.5 nN/s."""
-    slow, fast = runs["thick"]["F_s_norm"], runs["thick_fast"]["F_s_norm"]
+    """At the paper's ramp of 0.25 nN/s and extrapolated to zero rate from 0.5 and 0.25 nN/s."""
+    slow, fast = runs["thick_slow"]["F_s_norm"], runs["thick"]["F_s_norm"]
     assert BAND[0] <= slow <= BAND[1]
     assert BAND[0] <= 2 * slow - fast <= BAND[1]
+
+
+def test_thin_cortex_is_in_the_shell_regime_and_tension_lowers_it(runs):
+    thin, tense = runs["thin"], runs["thin_tension"]
+    assert thin["kappa"] < 1
+    assert thin["F_s_norm"] > 2.0, thin
+    assert tense["F_s_norm"] < thin["F_s_norm"]          # even pulled twice as fast
+    assert runs["stiff"]["F_s_norm"] < 0.8 * thin["F_s_norm"]
 
 
 def test_pulloff_is_symmetric(runs):
@@ -77,17 +92,27 @@ def test_pulloff_is_symmetric(runs):
 
 
 def test_pulloff_force_falls_with_the_ramp_rate_by_its_viscous_lag(runs):
-    """JKR–DMT regime, 1 → 0.5 nN/s: F_s falls (the cortex lags behind a faster ramp) by less
+    """JKR–DMT regime, 0.5 → 0.25 nN/s: F_s falls (the cortex lags behind a faster ramp) by less
     than 5 %; see the module docstring."""
-    slow, fast = runs["thick"]["F_s"], runs["thick_fast"]["F_s"]
+    slow, fast = runs["thick_slow"]["F_s"], runs["thick"]["F_s"]
     assert 0.0 < fast / slow - 1 < 0.05
+
+
+def test_the_adaptive_step_agrees_with_the_fixed_step_and_with_half_its_tolerance(runs):
+    """F_s and R_c0 of the adaptive step against Table S2's Δt doubled (1 ms, converged to
+    0.02 % against 0.5 ms: docs/validation.md) within 1 %, and halving dx_tol moves F_s < 1 %."""
+    fixed, adaptive, tight = runs["thick_fixed"], runs["thick"], runs["thick_tight"]
+    assert abs(adaptive["F_s"] / fixed["F_s"] - 1) < 0.01, (fixed["F_s"], adaptive["F_s"])
+    assert abs(adaptive["R_c0"] / fixed["R_c0"] - 1) < 0.01
+    assert abs(tight["F_s"] / adaptive["F_s"] - 1) < 0.01, (adaptive["F_s"], tight["F_s"])
+    assert adaptive["steps"] < 0.1 * fixed["steps"]
 
 
 def test_contact_radius_mode_table(tmp_path):
     """Configuration B: each held force starts from the adhered state, its contact compared with
     the adhered one; with ``--vtk`` the adhesion and every force write a ParaView series. A
     thick-cortex Table S2 doublet, which settles within seconds."""
-    cfg = load_config(FIG3, ["cell.t_c=2.0", "solver.dt=1 ms", "dpa.mode=contact-radius", "dpa.forces=0,2",
+    cfg = load_config(FIG3, ["cell.t_c=2.0", "solver.adaptive=true", "dpa.mode=contact-radius", "dpa.forces=0,2",
                              "dpa.hold_time=1", "adhere.max_time=10", "adhere.window=2",
                              "adhere.steady_rate=0.05"])
     res = run_experiment("dpa", cfg, out=tmp_path, vtk=True)

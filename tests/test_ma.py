@@ -18,22 +18,29 @@ def _P_c(overrides, path=QUICK):
     return res.values["P_c"]
 
 
-FINE = ["mesh.vertices=2562"]
+ADAPTIVE = ["solver.adaptive=true"]       # the adaptive step at its default tolerance
+FINE = ["mesh.vertices=2562"] + ADAPTIVE
 LIQUID = FINE + ["cell.E_c=0.1", "cell.gamma=0.9", "cell.eta_c=0.2", "ma.R_o=8", "ma.slow_fraction=0.7",
                  "ma.slow_factor=0.05"]
 TRENDS = {"cell.E_c": (8.0, 15.0, 30.0), "cell.t_c": (0.15, 0.3, 0.6), "cell.gamma": (0.0, 0.4, 0.9)}
+# a nearly liquid cortex (E_c·t_c = γ/180): its volume mode is faster than 2/Δt at Table S1's
+# Δt = 0.75 ms, so forward Euler diverges there (tests/test_solver.py has the stability limit)
+SOFT = ["cell.E_c=0.05", "cell.t_c=0.1", "cell.gamma=0.9"]
 
 
 @pytest.fixture(scope="module")
 def P_c():
     """P_c (kPa) of every MA run of this module, in one pool of two workers (the longest first):
     the liquid drop and a rotated pair at 2562 vertices, the trends and a half-rate ramp at 642
-    (the middle value of each trend is the quick config itself, run once)."""
+    (the middle value of each trend is the quick config itself, run once), all with the
+    adaptive step; the quick config at its fixed Table S1 step; the soft cell with the implicit
+    step at Table S1's Δt and with forward Euler at 0.3 ms."""
     runs = {"liquid": LIQUID, "fine": FINE, "fine_rotated": FINE + ["mesh.rotation_seed=1"],
-            "half_rate": ["ma.rate=0.0125"], "base": []}
+            "fixed": [], "soft_explicit": SOFT + ["solver.scheme=explicit", "solver.dt=0.3 ms"],
+            "soft_implicit": SOFT, "half_rate": ADAPTIVE + ["ma.rate=0.0125"], "base": ADAPTIVE}
     for key, values in TRENDS.items():
-        runs[f"{key}={values[0]}"] = [f"{key}={values[0]}"]
-        runs[f"{key}={values[2]}"] = [f"{key}={values[2]}"]
+        runs[f"{key}={values[0]}"] = ADAPTIVE + [f"{key}={values[0]}"]
+        runs[f"{key}={values[2]}"] = ADAPTIVE + [f"{key}={values[2]}"]
     return dict(zip(runs, Parallel(n_jobs=2)(delayed(_P_c)(o) for o in runs.values())))
 
 
@@ -114,6 +121,23 @@ def test_rotation_barely_changes_P_c(P_c):
 def test_half_the_ramp_rate_barely_changes_P_c(P_c):
     """Quasi-static ramp: half the rate changes P_c by < 2% (642 vertices)."""
     assert abs(P_c["half_rate"] / P_c["base"] - 1) < 0.02, (P_c["base"], P_c["half_rate"])
+
+
+def test_the_adaptive_step_agrees_with_the_papers_fixed_step(P_c):
+    """The adaptive step (solver.dx_tol = 0.1 nm, steps up to 50 ms) against Table S1's fixed
+    Δt = 0.75 ms for the quick config: within 1%."""
+    assert abs(P_c["base"] / P_c["fixed"] - 1) < 0.01, (P_c["fixed"], P_c["base"])
+
+
+def test_a_nearly_liquid_cortex_follows_laplace_at_the_papers_dt_with_the_implicit_step(P_c):
+    """E_c·t_c = γ/180 at Table S1's Δt = 0.75 ms: forward Euler diverges (a period-2 oscillation
+    of the volume mode), the linearly implicit step gives the liquid-drop P_c within 3%, and
+    agrees within 1% with forward Euler at 0.3 ms, below its stability limit."""
+    res = run_experiment("ma", load_config(QUICK, SOFT + ["solver.scheme=explicit"]))
+    assert res.status.value == "diverged" and "period-2" in res.message, res.summary()
+    P_ref = P_c_liquid_drop(0.9, 6.0, 3.5)
+    assert abs(P_c["soft_implicit"] / P_ref - 1) < 0.03, (P_c["soft_implicit"], P_ref)
+    assert abs(P_c["soft_implicit"] / P_c["soft_explicit"] - 1) < 0.01, (P_c["soft_implicit"], P_c["soft_explicit"])
 
 
 @pytest.mark.parametrize("override,field", [

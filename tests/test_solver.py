@@ -125,3 +125,116 @@ def test_a_period_2_oscillation_is_recorded_as_diverged():
     assert np.abs(st.x).max() < 1e-6
     with pytest.raises(Diverged, match="period-2"):
         run(3.0, CHATTER_STEPS + 5)
+
+
+def test_pcg_with_rank_one_parts_matches_spsolve():
+    """Λ + Σ c·u·uᵀ (the implicit volume term of two cells, c up to 10⁴ × the block scale)
+    applied matrix-free: matvec equals the CSR product, the solve equals spsolve."""
+    L0 = _friction()
+    n = L0.n_nodes
+    fb = FrictionBuilder(n)
+    fb.diag[:] = L0.diag
+    fb.add_pairs(L0.pairs, L0.blocks)
+    rng = np.random.default_rng(4)
+    u1, u2 = np.zeros((n, 3)), np.zeros((n, 3))
+    u1[: n // 2] = rng.standard_normal((n // 2, 3))
+    u2[n // 2:] = rng.standard_normal((n - n // 2, 3))
+    fb.add_rank_one(u1, 10.0)
+    fb.add_rank_one(u2, 0.3)
+    L = fb.build()
+    A = L.to_csr()
+    v = rng.standard_normal((n, 3))
+    out = np.empty_like(v)
+    matvec(L.diag, L.pairs, L.blocks, L.lr_u, L.lr_c, v, out)
+    np.testing.assert_allclose(out.ravel(), A @ v.ravel(), rtol=1e-11, atol=1e-12)
+    F = rng.standard_normal((n, 3))
+    v_ref = sla.spsolve(A.tocsc(), F.ravel()).reshape(-1, 3)
+    v, it, res = pcg(L, F, None, F_res=1e-9)
+    assert res < 1e-9
+    np.testing.assert_allclose(v, v_ref, rtol=1e-6, atol=1e-8 * np.abs(v_ref).max())
+
+
+def _volume_mode(E_c, t_c, gamma):
+    """A 642-vertex cell at rest, its friction Λ and the rate s = K/V*·∇VᵀΛ⁻¹∇V (1/s) of its volume
+    mode, the fastest mode of a soft cell (the uniform swelling against the bulk modulus)."""
+    from cellshell.config import load_config
+    from cellshell.model import make_cell
+
+    cfg = load_config("configs/ma_quick.yaml", [f"cell.E_c={E_c}", f"cell.t_c={t_c}", f"cell.gamma={gamma}"])
+    cell = make_cell(cfg)
+    x = np.array(cell.rest_positions())
+    fb = FrictionBuilder(cell.n)
+    cell.add(x, np.zeros_like(x), fb, 0.0)
+    L = fb.build()
+    g = cell.geometry(x)[1].copy()
+    y = sla.spsolve(L.to_csr().tocsc(), g.ravel())
+    # the mode itself: Λ⁻¹∇V (the generalised eigenvector of c·∇V∇Vᵀ against Λ)
+    return cell, x, cell.material.K / cell.V_star * float(g.ravel() @ y), y.reshape(-1, 3)
+
+
+def _volume_error_after(cell, x_rest, mode, dt, scheme, steps=40):
+    """V/V* − 1 after each step from the rest state swollen along the volume mode (≈ 1e-4)."""
+    from cellshell.solver.integrate import Simulation, State
+
+    x = x_rest + 2e-3 * mode / np.abs(mode).max()
+    sim = Simulation([cell], dt=dt, scheme=scheme, F_res=1e-10)
+    st = State(x, np.zeros_like(x))
+    errs = [cell.volume(x) / cell.V_star - 1.0]
+    for _ in range(steps):
+        st = sim.step(st)
+        errs.append(cell.volume(st.x) / cell.V_star - 1.0)
+    return np.array(errs)
+
+
+def test_explicit_volume_mode_is_stable_only_below_two_over_its_rate_and_implicit_at_any_dt():
+    """Forward Euler on a mode of rate s is stable only for Δt·s < 2 (S29). For a nearly liquid
+    cortex (E_c·t_c = γ/180) the volume mode's s is 3·10³/s, so Table S1's Δt = 0.75 ms is
+    beyond the limit: the volume error flips sign and grows at 1.2× the limit and decays at
+    0.8×; the linearly implicit step decays monotonically at 1.2× and at 20× the limit."""
+    cell, x, s, mode = _volume_mode(0.05, 0.1, 0.9)
+    assert 0.75e-3 * s > 2.0, s                      # the paper's Δt is beyond the explicit limit
+    dt_crit = 2.0 / s
+    e = _volume_error_after(cell, x, mode, 1.2 * dt_crit, "explicit", steps=12)
+    assert np.all(e[1:] * e[:-1] < 0) and abs(e[-1]) > 10 * abs(e[0]), e   # ×(1 − 2.4) per step
+    e = _volume_error_after(cell, x, mode, 0.8 * dt_crit, "explicit")
+    assert abs(e[-1]) < 0.01 * abs(e[0]), e
+    for factor in (1.2, 20.0):
+        e = _volume_error_after(cell, x, mode, factor * dt_crit, "implicit", steps=6)
+        assert np.all(e > 0) and np.all(np.diff(e) < 0), (factor, e)
+        assert e[-1] < 0.1 * e[0], (factor, e)
+
+
+def test_implicit_volume_step_is_backward_euler_on_the_volume_mode():
+    """On the volume mode alone the linearly implicit step contracts the volume error by
+    1/(1 + Δt·s) per step (backward Euler), forward Euler by (1 − Δt·s): within 5% of it
+    (the other modes and the nonlinearity of V(x) account for the rest)."""
+    cell, x, s, mode = _volume_mode(0.05, 0.1, 0.9)
+    for scheme, dt, factor in (("implicit", 5.0 / s, 1.0 / 6.0), ("explicit", 0.5 / s, 0.5)):
+        e = _volume_error_after(cell, x, mode, dt, scheme, steps=2)
+        assert abs(e[1] / e[0] / factor - 1.0) < 0.05, (scheme, e[1] / e[0], factor)
+        assert abs(e[2] / e[1] / factor - 1.0) < 0.05, (scheme, e[2] / e[1], factor)
+
+
+def test_adaptive_step_grows_in_smooth_motion_and_stays_within_its_range():
+    """The error estimate ½·Δt·|Δv| of a relaxing cell falls, so the step doubles up to dt_max;
+    a jump in the velocities (a load switched on) halves it; it never leaves [dt_min, dt_max]."""
+    from cellshell.solver.integrate import Simulation, State
+
+    cell, x, s, mode = _volume_mode(15.0, 0.3, 0.4)
+    sim = Simulation([cell], dt=1e-4, adaptive=True, dx_tol=1e-4, dt_min=1e-4, dt_max=0.02, F_res=1e-8)
+    st = State(x + 1e-2 * mode / np.abs(mode).max(), np.zeros_like(x))
+    dts = []
+    for _ in range(30):
+        st = sim.step(st)
+        dts.append(st.dt)
+    assert dts[0] == 1e-4 and max(dts) == 0.02 and min(dts) >= 1e-4
+    assert sim.error < sim.dx_tol
+
+    class Push:                               # a sudden force on one node
+        def add(self, x, F, fb, t):
+            F[0, 0] += 1.0
+
+    sim.terms.append(Push())
+    before = sim.dt
+    st = sim.step(sim.step(st))
+    assert sim.dt < before and sim.error > sim.dx_tol

@@ -92,7 +92,7 @@ class Simulation:
     dt: float
     scheme: str = "implicit"
     adaptive: bool = False
-    dx_tol: float = 2e-3
+    dx_tol: float = 1e-4
     dt_min: float = 1e-5
     dt_max: float = 0.05
     F_res: float = 5e-3
