@@ -322,14 +322,16 @@ def _run_local(tasks: Sequence[Task], jobs: int, on_done, **_: Any) -> None:
     the points that were running (see module docstring)."""
     from concurrent.futures import FIRST_COMPLETED, wait
 
-    from joblib.externals.loky import get_reusable_executor
+    from joblib.externals.loky import ProcessPoolExecutor
     from joblib.externals.loky.process_executor import BrokenProcessPool, TerminatedWorkerError
 
     broken_errors = (TerminatedWorkerError, BrokenProcessPool)
     env = _worker_env()
     queue = deque(tasks)
     while queue:
-        executor = get_reusable_executor(max_workers=jobs, env=env, timeout=60)
+        # a pool of our own, not loky's process-wide reusable one: joblib.Parallel in the same
+        # process would take that one over and fail on it (AttributeError _temp_folder_manager)
+        executor = ProcessPoolExecutor(max_workers=jobs, env=env, timeout=60)
         inflight: dict[Any, Task] = {}
         suspects: list[Task] = []
         broken_msg = ""
@@ -367,6 +369,7 @@ def _run_local(tasks: Sequence[Task], jobs: int, on_done, **_: Any) -> None:
                         suspects.append(t)
                 inflight.clear()
                 break
+        executor.shutdown(wait=not suspects, kill_workers=bool(suspects))
         if suspects:
             if len(suspects) == 1:
                 on_done(suspects[0], _crash(f"worker process died ({broken_msg})"))

@@ -146,3 +146,15 @@ def test_a_point_stops_when_its_sweep_process_is_gone():
     assert time.perf_counter() - t0 < 5 * OWNER_POLL
     alive = Task("k", 0, "toy_ma", partial(toy_ma, sleep=0.0), {}, owner=(socket.gethostname(), os.getpid()))
     assert run_guarded(alive)["status"] != "crashed"
+
+
+def test_a_local_sweep_leaves_joblib_parallel_usable(tmp_path, registry):
+    """The local backend runs its own loky pool: joblib.Parallel later in the same process (a
+    notebook, a test module's pool) would otherwise pick up loky's process-wide executor and
+    fail on it (AttributeError: _temp_folder_manager)."""
+    from joblib import Parallel, delayed
+
+    registry("toy", toy_ma)
+    s = run_sweep(toy_sweep((2, 1, 1)), tmp_path / "s", backend="local", jobs=2, guard=False, progress=False)
+    assert s.ran["ok"] == 2
+    assert Parallel(n_jobs=2)(delayed(abs)(-i) for i in range(4)) == [0, 1, 2, 3]
