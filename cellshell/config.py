@@ -147,6 +147,13 @@ class SolverParams(_Section):
         1e-4, "adaptive dt: tolerated local error of a step, the largest node displacement error (0.1 nm)")
     dt_min: Quantity("s", gt=0) = _f(1e-5, "adaptive dt: smallest step")
     dt_max: Quantity("s", gt=0) = _f(0.05, "adaptive dt: largest step")
+    method: Literal["dynamic", "quasistatic"] = _f(
+        "dynamic", "dynamic: the paper's load ramps in time; quasistatic: held loads, each relaxed to an "
+                   "equilibrium, the critical load (P_c, F_s) bracketed")
+    F_tol: Quantity("nN", gt=0) = _f(1e-4, "quasistatic: an equilibrium has every node force below this")
+    load_rtol: Quantity("", gt=0, lt=1) = _f(0.01, "quasistatic: relative width of the final bracket of P_c or F_s")
+    equilibrium_time: Quantity("s", gt=0) = _f(
+        60.0, "quasistatic: simulated-time cap of one equilibrium search (then the load counts as not held)")
     F_res: Quantity("nN", gt=0) = _f(
         5e-5, "CG tolerance on the force residual (Table S3: 5 pN, too loose for the warm start: cellshell/solver/pcg.py)")
     max_cg_iter: int = Field(2000, gt=0, description="CG iteration cap per time step")
@@ -187,6 +194,7 @@ class MAConfig(_Section):
         None, "outer radius of a flat tip face (null = the paper's thin tip, outer radius R_p + 2R_r)")
     gap: Quantity("um", ge=0) = _f(0.0, "initial distance between cell and pipette torus")
     record_every: Quantity("s", gt=0) = _f(0.1, "simulated time between recorded L_p(ΔP) rows")
+    dP_step: Quantity("kPa", gt=0) = _f(0.05, "quasistatic: pressure increment before the bracket is bisected")
     L_p_from: Literal["mouth", "front"] = _f(
         "mouth", "origin of the aspirated length L_p: the torus' centre plane (mouth) or the pipette's front (mouth - R_r)")
 
@@ -209,6 +217,8 @@ class DPAConfig(_Section):
     mode: Literal["pulloff", "contact-radius"] = _f("pulloff", "pulloff (force ramp) or contact-radius")
     rate: Quantity("nN/s", gt=0) = _f(0.25, "pulling force ramp dF/dt (Table S2)")
     F_max: Quantity("nN", gt=0) = _f(50.0, "largest pulling force of the ramp")
+    F_step: Quantity("", gt=0) = _f(
+        0.5, "quasistatic: pulling-force increment before the bracket is bisected, in units of πR̂w")
     forces: Annotated[list[Quantity("nN")], BeforeValidator(_split_list)] = _f(
         [], "pulling forces of contact-radius mode (one run each)")
     hold_time: Quantity("s", gt=0) = _f(60.0, "pulling time per force in contact-radius mode")

@@ -141,6 +141,62 @@ def pulloff(cfg, out: Path | None = None, vtk: bool = False) -> ExperimentResult
         steady.rows, columns=["t", "A_c_A", "A_c_B"])}, units=UNITS, message=end2.message)
 
 
+def pulloff_quasistatic(cfg, out: Path | None = None, vtk: bool = False) -> ExperimentResult:
+    """Configuration A, quasi-static: F_s is the largest held pulling force at which the adhered
+    doublet has an equilibrium (:mod:`cellshell.experiments.quasistatic`). Forces are raised by
+    ``dpa.F_step``·πR̂w from the last held state until a hold loses the contact (A_c below
+    ``dpa.detach_fraction``·A_c0 within ``solver.equilibrium_time``), and the bracket is bisected to ``solver.load_rtol``. The force acts on the nodes out of contact
+    when the hold starts. Reported: F_s (the bracket's lower end) and F_s_hi, F̄_s, κ, R_c0, and one
+    ``history`` row per hold (F, R_c, outcome)."""
+    from cellshell.experiments.quasistatic import Hold, critical_load, for_equilibria, hold
+
+    started = time.perf_counter()
+    (a, b), contact, end, steady = adhere(cfg, out, vtk, name="adhere")
+    R_hat = float(theory.R_hat(cfg.cell.R, cfg.cell.R))
+    w, s = cfg.contact.w, cfg.solver
+    base = {"R_hat": R_hat, "kappa": float(theory.kappa(cfg.cell.t_c, cfg.cell.E_c, R_hat, w))}
+    A0 = 0.5 * sum(steady.area())
+    if end.status != Status.ok or A0 <= 0:
+        msg = end.message or "the cells never touched"
+        return ExperimentResult(end.status if end.status != Status.ok else Status.not_reached,
+                                {**base, "F_s": float("nan"), "F_s_norm": float("nan"), "R_c0": float(np.sqrt(A0 / np.pi)),
+                                 "steps": end.state.step, "wall_s": end.wall_s},
+                                units=UNITS, message=f"adhesion phase: {msg}")
+    st0 = end.state
+    axis = _axis(a, b, st0.x)
+    pull = PullForce(a, b, axis, None)
+    sim = for_equilibria(_pull_simulation([*doublet_terms(cfg, a, b, contact), pull], cfg, end.wall_s), s.F_tol)
+    area = lambda: 0.5 * (contact.contact_area(a) + contact.contact_area(b))
+    rows = []
+
+    def trial(F: float, st: State) -> Hold:
+        # the pulled nodes are those out of contact when the hold starts, kept for the hold: a
+        # set updated every step moves F/n between nodes whenever a front node flickers, a
+        # force floor of F/n that no equilibrium test below it can pass
+        masks = (contact.node_area[a.nodes] == 0.0, contact.node_area[b.nodes] == 0.0)
+        pull.select = lambda x, masks=masks: masks
+        pull.F = F
+        outcome, e = hold(sim, st, lambda q: area() < cfg.dpa.detach_fraction * A0, s.F_tol, s.equilibrium_time,
+                          progress=f"dpa hold F={F:.3f} nN", started=started)
+        q = e.state
+        rows.append((F, float(np.sqrt(area() / np.pi)), outcome, q.t - st.t, q.step - st.step))
+        return Hold(F, outcome, q, e)
+
+    scale = np.pi * R_hat * w
+    lo, hi, holds, status, message = critical_load(trial, st0, cfg.dpa.F_step * scale, cfg.dpa.F_max, s.load_rtol)
+    history = pd.DataFrame(rows, columns=["F", "R_c", "outcome", "hold_time", "steps"])
+    F_s = lo.load if (lo and status == Status.ok) else float("nan")
+    if status == Status.ok and lo is None:
+        status, message = Status.not_reached, "the first held force already lost the contact; lower dpa.F_step"
+    values = {**base, "F_s": F_s, "F_s_hi": hi.load if hi else float("nan"),
+              "F_s_norm": float(theory.F_s_norm(F_s, R_hat, w)), "R_c0": float(np.sqrt(A0 / np.pi)), "A_c0": A0,
+              "holds": len(holds), "steps": end.state.step + int(history["steps"].sum()),
+              "wall_s": time.perf_counter() - started}
+    return ExperimentResult(status, values, tables={"history": history, "adhesion": pd.DataFrame(
+        steady.rows, columns=["t", "A_c_A", "A_c_B"])}, units={**UNITS, "F_s_hi": "nN", "holds": "1",
+                                                               "hold_time": "s"}, message=message)
+
+
 def contact_radius(cfg, out: Path | None = None, vtk: bool = False) -> ExperimentResult:
     rows = []
     wall = 0.0
@@ -195,6 +251,8 @@ def contact_radius(cfg, out: Path | None = None, vtk: bool = False) -> Experimen
 def run(cfg, out: Path | None = None, vtk: bool = False) -> ExperimentResult:
     if cfg.dpa.mode == "contact-radius":
         return contact_radius(cfg, out, vtk)
+    if cfg.solver.method == "quasistatic":
+        return pulloff_quasistatic(cfg, out, vtk)
     return pulloff(cfg, out, vtk)
 
 

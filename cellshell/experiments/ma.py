@@ -53,6 +53,13 @@ def setup(cfg):
 
 
 def run(cfg, out: Path | None = None, vtk: bool = False) -> ExperimentResult:
+    if cfg.solver.method == "quasistatic":
+        return run_quasistatic(cfg, out, vtk)
+    return run_dynamic(cfg, out, vtk)
+
+
+def run_dynamic(cfg, out: Path | None = None, vtk: bool = False) -> ExperimentResult:
+    """The paper's protocol: ΔP ramped in time, P_c where L_p crosses R_p."""
     started = time.perf_counter()
     cell, pip, x = setup(cfg)
     sim = Simulation.from_config([cell, pip], cfg.solver, wall_start=started)
@@ -108,6 +115,63 @@ def run(cfg, out: Path | None = None, vtk: bool = False) -> ExperimentResult:
         "wall_s": end.wall_s,
     }
     return ExperimentResult(end.status, values, tables={"curve": curve}, units=UNITS, message=message)
+
+
+def run_quasistatic(cfg, out: Path | None = None, vtk: bool = False) -> ExperimentResult:
+    """P_c as the bracketed critical pressure (:mod:`cellshell.experiments.quasistatic`).
+
+    ΔP is raised by ``ma.dP_step`` from the last equilibrium until the tongue reaches L_p = R_p
+    in a hold, then bisected; P_c is the bracket's midpoint. The lowest pressure that reached
+    R_p is held once more without that stop: if the tongue stays below 2R_p for
+    ``solver.equilibrium_time`` the crossing is elastic, ``fold = 0``; if it flows on, the branch
+    of equilibria ends in a fold (the liquid-like instability), ``fold = 1``. The L_p(ΔP) holds
+    are the ``curve`` table."""
+    from cellshell.experiments.quasistatic import LOST, Hold, critical_load, for_equilibria, hold
+
+    started = time.perf_counter()
+    cell, pip, x = setup(cfg)
+    s, ma = cfg.solver, cfg.ma
+    sim = for_equilibria(Simulation.from_config([cell, pip], s, wall_start=started), s.F_tol)
+    R_p = ma.R_p
+    L_p = lambda st: pip.aspirated_length(st.x, ma.L_p_from)
+
+    rows = []                                 # one per hold: ΔP, L_p, V/V* − 1, outcome, time, steps
+    series = None
+    if vtk and out is not None:               # one frame per hold, its time the hold's index
+        from cellshell.io import VTKSeries
+        series = VTKSeries(Path(out) / "vtk", "cell")
+
+    def trial(dP: float, st: State, lost_at: float = R_p) -> Hold:
+        pip.dP = dP
+        outcome, end = hold(sim, st, lambda q: L_p(q) >= lost_at, s.F_tol, s.equilibrium_time,
+                            progress=f"ma ΔP={dP * 1e3:.1f} Pa", started=started)
+        q = end.state
+        rows.append((dP, L_p(q), cell.volume(q.x) / cell.V_star - 1.0, outcome, q.t - st.t, q.step - st.step))
+        if series is not None:
+            series.write(float(len(rows)), q.x, cell.ref.faces, point_data={"velocity": q.v})
+        return Hold(dP, outcome, q, end)
+
+    start = State(x, np.zeros_like(x))
+    lo, hi, holds, status, message = critical_load(trial, start, ma.dP_step, ma.P_max, s.load_rtol)
+    fold = float("nan")
+    if status == Status.ok:
+        again = trial(hi.load, lo.state if lo else start, lost_at=2.0 * R_p)
+        holds.append(again)
+        fold = 1.0 if again.outcome == LOST else 0.0
+    if series is not None:
+        series.close()
+    curve = pd.DataFrame(rows, columns=["dP", "L_p", "volume_error", "outcome", "hold_time", "steps"])
+    last = holds[-1].state if holds else start
+    P_c = 0.5 * ((lo.load if lo else 0.0) + hi.load) if status == Status.ok else float("nan")
+    values = {"P_c": P_c, "P_c_lo": lo.load if lo else 0.0, "P_c_hi": hi.load if hi else float("nan"),
+              "fold": fold, "holds": len(holds), "L_p": L_p(lo.state) if lo else 0.0, "R_p": R_p,
+              "steps": int(curve["steps"].sum()), "sim_time": float(curve["hold_time"].sum()),
+              "volume_error": float(cell.volume(last.x) / cell.V_star - 1.0),
+              "wall_s": time.perf_counter() - started}
+    units = {**UNITS, "P_c_lo": "kPa", "P_c_hi": "kPa", "fold": "1", "holds": "1", "hold_time": "s"}
+    if status == Status.not_reached:
+        message = f"an equilibrium with L_p < R_p at every ΔP up to ΔP_max = {ma.P_max:g} kPa"
+    return ExperimentResult(status, values, tables={"curve": curve}, units=units, message=message)
 
 
 def warmup() -> None:

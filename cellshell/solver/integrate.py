@@ -64,8 +64,10 @@ class Term(Protocol):
 
 @dataclass(frozen=True)
 class State:
-    """Positions x (N,3) µm, last velocities v (N,3) µm/s, time t s, step count, and the size dt
-    (s) of the step that led here (0 for an initial state)."""
+    """Positions x (N,3) µm, last velocities v (N,3) µm/s, time t s, step count, the size dt
+    (s) of the step that led here (0 for an initial state) and F_max nN, the largest node force
+    |F_i| at the positions that step started from (the equilibrium test of the quasi-static
+    protocols)."""
 
     x: np.ndarray
     v: np.ndarray
@@ -74,6 +76,7 @@ class State:
     dt: float = 0.0
     cg_iters: int = 0
     residual: float = 0.0
+    F_max: float = float("inf")
 
     @property
     def max_speed(self) -> float:
@@ -103,6 +106,7 @@ class Simulation:
     timings: dict = field(default_factory=lambda: {"forces": 0.0, "pcg": 0.0}, repr=False)
     reversals: int = field(default=0, repr=False)
     error: float = field(default=0.0, repr=False)
+    F_max: float = field(default=float("inf"), repr=False)
 
     def friction_builder(self, n_nodes: int) -> FrictionBuilder:
         """An empty builder for this step: Δt, and whether the cell terms are implicit."""
@@ -116,11 +120,13 @@ class Simulation:
         return F, fb.build()
 
     def velocities(self, state: State) -> tuple[np.ndarray, int, float]:
+        """v (N,3) µm/s, CG iterations and residual nN at ``state``; sets ``F_max`` (nN)."""
         t0 = time.perf_counter()
         F, L = self.forces_and_friction(state.x, state.t)
         t1 = time.perf_counter()
         if not np.isfinite(F).all():
             raise Diverged(f"non-finite force at t = {state.t:.4g} s")
+        self.F_max = float(np.sqrt((F * F).sum(axis=1)).max()) if len(F) else 0.0
         v, it, res = pcg(L, F, state.v, self.F_res, self.max_cg_iter)
         self.timings["forces"] += t1 - t0
         self.timings["pcg"] += time.perf_counter() - t1
@@ -142,7 +148,7 @@ class Simulation:
         if self.adaptive:
             self._adapt(v, state)
         return replace(state, x=state.x + dt * v, v=v, t=state.t + dt, step=state.step + 1, dt=dt,
-                       cg_iters=it, residual=res)
+                       cg_iters=it, residual=res, F_max=self.F_max)
 
     def _adapt(self, v: np.ndarray, state: State) -> None:
         """Choose the next step from the local error of the step that led to ``state``."""

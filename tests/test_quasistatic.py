@@ -1,0 +1,132 @@
+"""Quasi-static protocols (solver.method: quasistatic): the bracket search, and MA and DPA against
+theory and against slow dynamic ramps (642 vertices; the liquid drop at 2562)."""
+
+import math
+
+import pytest
+from joblib import Parallel, delayed
+
+from cellshell.config import ConfigError, load_config
+from cellshell.experiments import run_experiment
+from cellshell.experiments.base import Status
+from cellshell.experiments.quasistatic import HELD, LOST, UNDECIDED, Hold, critical_load
+from cellshell.theory import P_c_liquid_drop
+
+QS = ["solver.method=quasistatic"]
+ADAPTIVE = ["solver.adaptive=true"]
+MA = "configs/ma_quick.yaml"
+# the liquid-drop reference of tests/test_ma.py (2562 vertices resolve the tip torus)
+LIQUID = ["mesh.vertices=2562", "cell.E_c=0.1", "cell.gamma=0.9", "cell.eta_c=0.2", "ma.R_o=8"]
+DPA = "configs/dpa_fig3_quick.yaml"
+THICK = ["cell.t_c=2.0", "adhere.max_time=10", "adhere.steady_rate=0.01", "adhere.window=2"] + ADAPTIVE
+
+
+class _End:
+    def __init__(self, status=Status.ok):
+        self.status, self.message = status, ""
+
+
+def _trial(critical, undecided_band=0.0, fail_at=None):
+    """A synthetic hold: lost above ``critical``, undecided just below it."""
+    calls = []
+
+    def trial(load, state):
+        calls.append(load)
+        if fail_at is not None and load >= fail_at:
+            return Hold(load, UNDECIDED, state, _End(Status.diverged))
+        if load > critical:
+            return Hold(load, LOST, state, _End())
+        outcome = UNDECIDED if load > critical - undecided_band else HELD
+        return Hold(load, outcome, state, _End())
+
+    return trial, calls
+
+
+@pytest.mark.parametrize("critical", [0.05, 0.73, 2.2])
+def test_critical_load_brackets_the_largest_held_load(critical):
+    trial, calls = _trial(critical, undecided_band=0.02)
+    lo, hi, holds, status, _ = critical_load(trial, None, 0.25, 10.0, 0.01)
+    assert status == Status.ok
+    assert (lo.load if lo else 0.0) <= critical < hi.load
+    assert hi.load - (lo.load if lo else 0.0) <= 0.01 * hi.load
+    assert len(holds) == len(calls) < 20
+
+
+def test_critical_load_reports_the_limit_and_a_failed_hold():
+    trial, _ = _trial(50.0)
+    lo, hi, _, status, message = critical_load(trial, None, 0.25, 1.0, 0.01)
+    assert status == Status.not_reached and hi is None and lo.load == 1.0 and "limit" in message
+    trial, _ = _trial(50.0, fail_at=0.5)
+    lo, hi, _, status, _ = critical_load(trial, None, 0.25, 10.0, 0.01)
+    assert status == Status.diverged and lo.load == 0.25
+
+
+def _values(path, overrides):
+    res = run_experiment("ma" if path == MA else "dpa", load_config(path, overrides))
+    assert res.status.value == "ok", res.summary()
+    return res.values
+
+
+@pytest.fixture(scope="module")
+def runs():
+    cases = {                                 # the longest first
+        "liquid_qs": (MA, LIQUID + QS),
+        "liquid_slow": (MA, LIQUID + ADAPTIVE + ["ma.rate=0.0025", "ma.slow_fraction=0.7", "ma.slow_factor=0.05"]),
+        "dpa_qs_rotated": (DPA, THICK + QS + ["mesh.rotation_seed=1"]),
+        "dpa_qs_tight": (DPA, THICK + QS + ["solver.F_tol=5e-5"]),
+        "dpa_qs": (DPA, THICK + QS),
+        "ma_slow": (MA, ADAPTIVE + ["ma.rate=0.0025"]),
+        "dpa_025": (DPA, THICK + ["dpa.rate=0.25"]),
+        "dpa_05": (DPA, THICK + ["dpa.rate=0.5"]),
+        "ma_qs": (MA, QS),
+        "ma_qs_tight": (MA, QS + ["solver.F_tol=5e-5"]),
+    }
+    out = Parallel(n_jobs=2)(delayed(_values)(path, o) for path, o in cases.values())
+    return dict(zip(cases, out))
+
+
+def test_quasistatic_P_c_of_an_elastic_cell_matches_a_ramp_ten_times_slower(runs):
+    """Table S1 cell: the bracketed P_c (±0.5 %) within 2 % of a 2.5 Pa/s ramp; the tongue settles
+    past R_p (an elastic crossing, no fold); halving F_tol moves P_c < 1 %."""
+    qs, slow = runs["ma_qs"], runs["ma_slow"]
+    assert abs(qs["P_c"] / slow["P_c"] - 1) < 0.02, (qs["P_c"], slow["P_c"])
+    assert qs["P_c_hi"] - qs["P_c_lo"] <= 0.01 * qs["P_c_hi"]
+    assert qs["fold"] == 0.0
+    assert abs(runs["ma_qs_tight"]["P_c"] / qs["P_c"] - 1) < 0.01
+
+
+def test_quasistatic_P_c_of_a_liquid_drop_follows_laplace_and_a_slow_ramp(runs):
+    qs, slow = runs["liquid_qs"], runs["liquid_slow"]
+    P_ref = P_c_liquid_drop(0.9, 6.0, 3.5)
+    assert abs(qs["P_c"] / P_ref - 1) < 0.03, (qs["P_c"], P_ref)
+    assert abs(qs["P_c"] / slow["P_c"] - 1) < 0.02, (qs["P_c"], slow["P_c"])
+
+
+def test_quasistatic_F_s_matches_the_zero_rate_extrapolate_and_not_the_tolerance(runs):
+    """JKR–DMT regime (Table S2, κ = 9.8): the largest held force within 3 % of the dynamic F_s
+    extrapolated to zero rate from 0.5 and 0.25 nN/s, and independent of F_tol (halved: < 1 %)
+    and of the mesh orientation (< 3 %)."""
+    qs = runs["dpa_qs"]
+    zero_rate = 2 * runs["dpa_025"]["F_s"] - runs["dpa_05"]["F_s"]
+    assert abs(qs["F_s"] / zero_rate - 1) < 0.03, (qs["F_s"], zero_rate)
+    assert qs["F_s"] < qs["F_s_hi"] <= qs["F_s"] * 1.01 + 1e-12
+    assert abs(runs["dpa_qs_tight"]["F_s"] / qs["F_s"] - 1) < 0.01
+    assert abs(runs["dpa_qs_rotated"]["F_s"] / qs["F_s"] - 1) < 0.03
+    assert math.isclose(qs["F_s_norm"], qs["F_s"] / (math.pi * 5.0 * 0.25))
+
+
+def test_quasistatic_MA_below_its_P_c_ends_not_reached_with_the_reason():
+    res = run_experiment("ma", load_config(MA, QS + ["ma.P_max=0.1"]))
+    assert res.status.value == "not_reached" and "ΔP_max = 0.1 kPa" in res.message
+    assert (res.tables["curve"]["L_p"] < 3.5).all()
+
+
+@pytest.mark.parametrize("override,words", [
+    ("solver.method=static", "solver.method: got 'static'; expected 'dynamic' or 'quasistatic'"),
+    ("solver.F_tol=0", "solver.F_tol: got 0; expected a force in nN > 0"),
+    ("solver.load_rtol=1.5", "solver.load_rtol"),
+])
+def test_bad_quasistatic_settings_are_one_line_errors(override, words):
+    with pytest.raises(ConfigError) as e:
+        load_config(MA, [override])
+    assert words in str(e.value) and "\n" not in str(e.value)
