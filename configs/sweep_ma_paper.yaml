@@ -7,6 +7,8 @@
 # 3375 points at 2562 vertices: use a cluster (--backend dask --scheduler ...) or --shard K/N.
 experiment: ma
 base: ma.yaml                      # Table S1 physics, 2562 vertices
+set:
+  solver.adaptive: true            # Δt from the error estimate (P_c within 0.5 % of Table S1's fixed Δt)
 axes:
   cell.E_c:   {start: 5,    stop: 35,   num: 15}   # kPa
   cell.t_c:   {start: 0.15, stop: 0.65, num: 15}   # µm

@@ -3,6 +3,8 @@
 #   cellshell isosurface results/sweep_quick --level "250 Pa" --samples 12
 experiment: ma
 base: ma_quick.yaml                # Table S1 physics, 642 vertices
+set:
+  solver.adaptive: true            # Δt from the error estimate (P_c within 0.5 % of Table S1's fixed Δt)
 axes:
   cell.E_c:   {start: 5,    stop: 35,   num: 4}    # kPa
   cell.t_c:   {start: 0.15, stop: 0.65, num: 4}    # µm

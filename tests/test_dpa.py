@@ -122,7 +122,9 @@ def test_contact_radius_mode_table(tmp_path):
     t = res.tables["contact_radius"]
     assert list(t["F"]) == [0.0, 2.0]
     assert (t["R_c"] > 0).all() and (t["R_a"] > 0.9 * cfg.cell.R).all() and (t["R_a"] < 1.1 * cfg.cell.R).all()
-    assert t["R_c"].iloc[1] <= t["R_c"].iloc[0] * 1.02
+    # the pull on the top 5 % of nodes shrinks the contact: 3.43 → 3.25 µm at 2 nN (F_s ≈ 6.7 nN)
+    assert t["R_c"].iloc[1] < 0.97 * t["R_c"].iloc[0]
+    assert not t["separated"].any()
 
 
 def test_pull_phase_shares_the_wall_budget_and_the_cg_tolerance():

@@ -130,3 +130,16 @@ def test_bad_quasistatic_settings_are_one_line_errors(override, words):
     with pytest.raises(ConfigError) as e:
         load_config(MA, [override])
     assert words in str(e.value) and "\n" not in str(e.value)
+
+
+def test_quasistatic_configuration_B_holds_each_force_to_its_equilibrium():
+    """Table S2 doublet (κ = 9.8), pulled on the top 5 % of nodes: held at 0 and 3 nN it keeps a
+    contact that shrinks under the pull (3.43 → 3.15 µm), at 12 nN it comes apart."""
+    cfg = load_config(DPA, THICK + QS + ["dpa.mode=contact-radius", "dpa.forces=0,3,12"])
+    res = run_experiment("dpa", cfg)
+    assert res.status.value == "ok", res.summary()
+    t = res.tables["contact_radius"]
+    assert t["outcome"].iloc[0] == "held" and t["outcome"].iloc[1] in ("held", "undecided")
+    assert list(t["separated"]) == [False, False, True]
+    assert t["R_c"].iloc[1] < 0.95 * t["R_c"].iloc[0]
+    assert abs(t["R_c"].iloc[0] / res.values["R_c0"] - 1) < 0.01

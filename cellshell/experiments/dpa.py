@@ -21,6 +21,9 @@ over the nodes (Supporting Material):
   independent run pulls with a constant F on the top ``dpa.top_fraction`` of nodes at either
   end for ``dpa.hold_time`` or until the contact is lost; then A_c, R_c = √(A_c/π) and the apex
   radius R_a (steps I–VII, :mod:`cellshell.experiments.measure`) are recorded, one row per F.
+* ``solver.method = quasistatic``: configuration A as the largest held force with an
+  equilibrium (:func:`pulloff_quasistatic`), configuration B with each force held to its
+  equilibrium.
 """
 
 from __future__ import annotations
@@ -37,6 +40,7 @@ from cellshell.experiments import measure
 from cellshell.experiments.adhere import adhere, doublet_terms
 from cellshell.experiments.base import ExperimentResult, Status
 from cellshell.experiments.protocol import run_protocol
+from cellshell.experiments.quasistatic import HELD, LOST, Hold, critical_load, for_equilibria, hold
 from cellshell.solver.integrate import Simulation, State
 
 UNITS = {"F_s": "nN", "F_s_norm": "1", "kappa": "1", "R_c0": "um", "A_c0": "um^2", "wall_s": "s",
@@ -48,8 +52,8 @@ UNITS = {"F_s": "nN", "F_s_norm": "1", "kappa": "1", "R_c0": "um", "A_c0": "um^2
 class PullForce:
     """Opposite forces ∓F·ê on cells A and B (nN), spread evenly over a node set.
 
-    ``select(x) -> (mask_A, mask_B)`` picks the pulled nodes each step; ``F`` (nN) is set by the
-    protocol between steps.
+    ``select(x) -> (mask_A, mask_B)`` picks the pulled nodes each step (boolean masks over each
+    cell's nodes); ``F`` (nN) is set by the protocol between steps.
     """
 
     a: object
@@ -61,6 +65,7 @@ class PullForce:
     def add(self, x, F, fb, t) -> None:
         f = self.F
         mA, mB = self.select(x)
+        assert mA.dtype == bool and mB.dtype == bool, "PullForce.select must return boolean masks"
         for cell, mask, sign in ((self.a, mA, -1.0), (self.b, mB, 1.0)):
             n = int(mask.sum())
             if n:
@@ -148,8 +153,6 @@ def pulloff_quasistatic(cfg, out: Path | None = None, vtk: bool = False) -> Expe
     ``dpa.detach_fraction``·A_c0 within ``solver.equilibrium_time``), and the bracket is bisected to ``solver.load_rtol``. The force acts on the nodes out of contact
     when the hold starts. Reported: F_s (the bracket's lower end) and F_s_hi, F̄_s, κ, R_c0, and one
     ``history`` row per hold (F, R_c, outcome)."""
-    from cellshell.experiments.quasistatic import Hold, critical_load, for_equilibria, hold
-
     started = time.perf_counter()
     (a, b), contact, end, steady = adhere(cfg, out, vtk, name="adhere")
     R_hat = float(theory.R_hat(cfg.cell.R, cfg.cell.R))
@@ -198,6 +201,10 @@ def pulloff_quasistatic(cfg, out: Path | None = None, vtk: bool = False) -> Expe
 
 
 def contact_radius(cfg, out: Path | None = None, vtk: bool = False) -> ExperimentResult:
+    """Configuration B: one row per held force F (``outcome`` held or lost). With
+    ``solver.method: quasistatic`` each hold ends at its equilibrium (or when the contact is
+    lost, or after ``solver.equilibrium_time``: ``undecided``) instead of after ``dpa.hold_time``."""
+    quasistatic = cfg.solver.method == "quasistatic"
     rows = []
     wall = 0.0
     status = Status.ok
@@ -211,23 +218,28 @@ def contact_radius(cfg, out: Path | None = None, vtk: bool = False) -> Experimen
     R_c0 = float(np.sqrt(A0 / np.pi))
     faces = np.concatenate([a.ref.faces, b.ref.faces + a.n])
     for k, F in enumerate(cfg.dpa.forces):
-        # the top fraction of nodes at either apex, chosen once from the adhered shape
-        mA = measure.top_nodes(st0.x[a.nodes], -axis, cfg.dpa.top_fraction)
-        mB = measure.top_nodes(st0.x[b.nodes], axis, cfg.dpa.top_fraction)
+        # the top fraction of nodes at either apex, chosen once from the adhered shape, as the
+        # masks PullForce takes (top_nodes gives indices)
+        mA, mB = np.zeros(a.n, bool), np.zeros(b.n, bool)
+        mA[measure.top_nodes(st0.x[a.nodes], -axis, cfg.dpa.top_fraction)] = True
+        mB[measure.top_nodes(st0.x[b.nodes], axis, cfg.dpa.top_fraction)] = True
         pull = PullForce(a, b, axis, lambda x, mA=mA, mB=mB: (mA, mB), F=float(F))
         sim = _pull_simulation([*doublet_terms(cfg, a, b, contact), pull], cfg, wall)
-
-        def lost(st: State):
-            A = 0.5 * (contact.contact_area(a) + contact.contact_area(b))
-            return Status.ok if A < cfg.dpa.detach_fraction * A0 else None
+        lost = lambda st: 0.5 * (contact.contact_area(a) + contact.contact_area(b)) < cfg.dpa.detach_fraction * A0
 
         series = None
         if vtk and out is not None:
             from cellshell.io import VTKSeries
             series = VTKSeries(Path(out) / "vtk", f"force_{k}")
-        e = run_protocol(sim, st0, lost, max_time=st0.t + cfg.dpa.hold_time, progress=f"dpa F={F:g}",
-                         vtk=series, vtk_every=cfg.output.vtk_every, faces=faces,
-                         point_data=lambda st: {"velocity": st.v, "contact_area": contact.node_area})
+        kw = dict(progress=f"dpa F={F:g}", vtk=series, vtk_every=cfg.output.vtk_every, faces=faces,
+                  point_data=lambda st: {"velocity": st.v, "contact_area": contact.node_area})
+        if quasistatic:             # hold to equilibrium (or loss) instead of for dpa.hold_time
+            outcome, e = hold(for_equilibria(sim, cfg.solver.F_tol), st0, lost, cfg.solver.F_tol,
+                              cfg.solver.equilibrium_time, **kw)
+        else:
+            e = run_protocol(sim, st0, lambda st: Status.ok if lost(st) else None,
+                             max_time=st0.t + cfg.dpa.hold_time, **kw)
+            outcome = LOST if e.status == Status.ok else HELD
         wall += e.wall_s
         st = e.state
         A_A, A_B = contact.contact_area(a), contact.contact_area(b)
@@ -239,11 +251,10 @@ def contact_radius(cfg, out: Path | None = None, vtk: bool = False) -> Experimen
         R_a = 0.5 * (measure.apex_radius(st.x[a.nodes], x_cc, n_cc, cfg.dpa.apex_bins)[0]
                      + measure.apex_radius(st.x[b.nodes], x_cc, n_cc, cfg.dpa.apex_bins)[0])
         A = 0.5 * (A_A + A_B)
-        separated = e.status == Status.ok
         if e.status in (Status.diverged, Status.timeout):
             status = e.status
-        rows.append((float(F), A, float(np.sqrt(A / np.pi)), float(R_a), separated, e.status.value))
-    table = pd.DataFrame(rows, columns=["F", "A_c", "R_c", "R_a", "separated", "status"])
+        rows.append((float(F), A, float(np.sqrt(A / np.pi)), float(R_a), outcome == LOST, outcome, e.status.value))
+    table = pd.DataFrame(rows, columns=["F", "A_c", "R_c", "R_a", "separated", "outcome", "status"])
     return ExperimentResult(status, {"R_c0": R_c0, "n_forces": len(rows), "wall_s": wall},
                             tables={"contact_radius": table}, units=UNITS)
 

@@ -32,6 +32,7 @@ import pandas as pd
 from cellshell.contact.pipette import Pipette
 from cellshell.experiments.base import ExperimentResult, Status
 from cellshell.experiments.protocol import run_protocol
+from cellshell.experiments.quasistatic import LOST, Hold, critical_load, for_equilibria, hold
 from cellshell.model import make_cell
 from cellshell.solver.integrate import Simulation, State
 
@@ -126,8 +127,6 @@ def run_quasistatic(cfg, out: Path | None = None, vtk: bool = False) -> Experime
     ``solver.equilibrium_time`` the crossing is elastic, ``fold = 0``; if it flows on, the branch
     of equilibria ends in a fold (the liquid-like instability), ``fold = 1``. The L_p(ΔP) holds
     are the ``curve`` table."""
-    from cellshell.experiments.quasistatic import LOST, Hold, critical_load, for_equilibria, hold
-
     started = time.perf_counter()
     cell, pip, x = setup(cfg)
     s, ma = cfg.solver, cfg.ma
