@@ -100,8 +100,8 @@ class CellCellContact:
     E_cc kPa and nu_cc: contact stiffness of each cell (Ê from S2); w nN/µm; h0 µm; lambda_n,
     lambda_t kPa·s/µm (S25); skin µm; quadrature "exact" | "gauss7" (:mod:`.pairs`); md_mode
     "local" (:mod:`.local_law`, range h = max(h0, h0_edge·ℓ), ℓ the mean edge length, and with
-    ``implicit`` the contact stiffness linearly implicit with the step of the friction builder) or "geometric" | "full" (sphere model,
-    range h0). Candidate pairs are searched within h0 + ``overlap`` (µm) for the sphere model
+    ``implicit`` the contact stiffness linearly implicit with the step of the friction builder)
+    or "geometric" | "full" (sphere model, range h0). Candidate pairs are searched within h0 + ``overlap`` (µm) for the sphere model
     (two overlapping spheres have interacting triangles up to δ apart) and within h + 2·b_max
     for the local law (b_max the largest cap height of the rounded triangles, re-evaluated at
     every step).

@@ -84,18 +84,29 @@ def _axis(a, b, x):
     return d / np.linalg.norm(d)
 
 
-def pulloff(cfg, out: Path | None = None, vtk: bool = False) -> ExperimentResult:
-    (a, b), contact, end, steady = adhere(cfg, out, vtk, name="adhere")
+def _adhered(cfg, end, steady):
+    """After the adhesion phase of configuration A: (R̂ µm, w nN/µm, the values every result
+    carries, A_c0 µm², and the result that ends the run if the cells did not adhere, else None)."""
     R_hat = float(theory.R_hat(cfg.cell.R, cfg.cell.R))
     w = cfg.contact.w
     base = {"R_hat": R_hat, "kappa": float(theory.kappa(cfg.cell.t_c, cfg.cell.E_c, R_hat, w))}
     A0 = 0.5 * sum(steady.area())
+    failed = None
     if end.status != Status.ok or A0 <= 0:
         msg = end.message or "the cells never touched"
-        return ExperimentResult(end.status if end.status != Status.ok else Status.not_reached,
-                                {**base, "F_s": float("nan"), "F_s_norm": float("nan"), "R_c0": float(np.sqrt(A0 / np.pi)),
-                                 "steps": end.state.step, "wall_s": end.wall_s},
-                                units=UNITS, message=f"adhesion phase: {msg}")
+        failed = ExperimentResult(end.status if end.status != Status.ok else Status.not_reached,
+                                  {**base, "F_s": float("nan"), "F_s_norm": float("nan"),
+                                   "R_c0": float(np.sqrt(A0 / np.pi)), "steps": end.state.step,
+                                   "wall_s": end.wall_s},
+                                  units=UNITS, message=f"adhesion phase: {msg}")
+    return R_hat, w, base, A0, failed
+
+
+def pulloff(cfg, out: Path | None = None, vtk: bool = False) -> ExperimentResult:
+    (a, b), contact, end, steady = adhere(cfg, out, vtk, name="adhere")
+    R_hat, w, base, A0, failed = _adhered(cfg, end, steady)
+    if failed:
+        return failed
     st0 = end.state
     axis = _axis(a, b, st0.x)
     free = lambda x: (contact.node_area[a.nodes] == 0.0, contact.node_area[b.nodes] == 0.0)
@@ -108,21 +119,26 @@ def pulloff(cfg, out: Path | None = None, vtk: bool = False) -> ExperimentResult
 
     dpa = cfg.dpa
 
-    def stop(st: State):
-        A = 0.5 * (contact.contact_area(a) + contact.contact_area(b))
-        f = pull.F  # the force that acted during this step
+    area = lambda: 0.5 * (contact.contact_area(a) + contact.contact_area(b))
+
+    def record(st: State) -> None:
+        """Observe: a history row (t, F, R_c, separation) every 0.1 s."""
         if st.t >= next_row[0]:
-            rows.append((st.t - st0.t, f, float(np.sqrt(A / np.pi)),
+            rows.append((st.t - st0.t, pull.F, float(np.sqrt(area() / np.pi)),
                          float(np.linalg.norm(b.centroid(st.x) - a.centroid(st.x)))))
             next_row[0] += 0.1
-        if A < cfg.dpa.detach_fraction * A0:
-            event["F_s"] = f
+
+    def contact_lost(st: State):
+        """Stop: A_c below detach_fraction·A_c0 (F_s is the force that acted during the step),
+        or F past F_max. Changes no load."""
+        if area() < cfg.dpa.detach_fraction * A0:
+            event["F_s"] = pull.F
             return Status.ok
-        if f > dpa.F_max:
-            return Status.not_reached
-        rate = dpa.rate * (dpa.slow_factor if A < dpa.slow_fraction * A0 else 1.0)
-        pull.F = f + rate * st.dt           # the load follows the step taken
-        return None
+        return Status.not_reached if pull.F > dpa.F_max else None
+
+    def ramp(st: State) -> None:
+        """Control: F grows by rate × the step taken, slowed once A_c < slow_fraction·A_c0."""
+        pull.F += dpa.rate * (dpa.slow_factor if area() < dpa.slow_fraction * A0 else 1.0) * st.dt
 
     series = None
     if vtk and out is not None:
@@ -130,8 +146,9 @@ def pulloff(cfg, out: Path | None = None, vtk: bool = False) -> ExperimentResult
         series = VTKSeries(Path(out) / "vtk", "pull")
     faces = np.concatenate([a.ref.faces, b.ref.faces + a.n])
     t_max = st0.t + min(cfg.dpa.F_max / (cfg.dpa.rate * cfg.dpa.slow_factor) * 1.05 + 1.0, cfg.solver.max_time)
-    end2 = run_protocol(sim, st0, stop, max_time=t_max, vtk=series, vtk_every=cfg.output.vtk_every,
-                        faces=faces, point_data=lambda st: {"velocity": st.v, "contact_area": contact.node_area},
+    end2 = run_protocol(sim, st0, contact_lost, observe=record, control=ramp, max_time=t_max, vtk=series,
+                        vtk_every=cfg.output.vtk_every, faces=faces,
+                        point_data=lambda st: {"velocity": st.v, "contact_area": contact.node_area},
                         progress="dpa pull",
                         describe=lambda st: f"F = {pull.F:.3f} nN, R_c = {rows[-1][2] if rows else 0.0:.3f} µm")
     st = end2.state
@@ -150,21 +167,16 @@ def pulloff_quasistatic(cfg, out: Path | None = None, vtk: bool = False) -> Expe
     """Configuration A, quasi-static: F_s is the largest held pulling force at which the adhered
     doublet has an equilibrium (:mod:`cellshell.experiments.quasistatic`). Forces are raised by
     ``dpa.F_step``·πR̂w from the last held state until a hold loses the contact (A_c below
-    ``dpa.detach_fraction``·A_c0 within ``solver.equilibrium_time``), and the bracket is bisected to ``solver.load_rtol``. The force acts on the nodes out of contact
-    when the hold starts. Reported: F_s (the bracket's lower end) and F_s_hi, F̄_s, κ, R_c0, and one
-    ``history`` row per hold (F, R_c, outcome)."""
+    ``dpa.detach_fraction``·A_c0 within ``solver.equilibrium_time``), and the bracket is bisected
+    to ``solver.load_rtol``. The force acts on the nodes out of contact when the hold starts.
+    Reported: F_s (the bracket's lower end) and F_s_hi, F̄_s, κ, R_c0, and one ``history`` row
+    per hold (F, R_c, outcome)."""
     started = time.perf_counter()
     (a, b), contact, end, steady = adhere(cfg, out, vtk, name="adhere")
-    R_hat = float(theory.R_hat(cfg.cell.R, cfg.cell.R))
-    w, s = cfg.contact.w, cfg.solver
-    base = {"R_hat": R_hat, "kappa": float(theory.kappa(cfg.cell.t_c, cfg.cell.E_c, R_hat, w))}
-    A0 = 0.5 * sum(steady.area())
-    if end.status != Status.ok or A0 <= 0:
-        msg = end.message or "the cells never touched"
-        return ExperimentResult(end.status if end.status != Status.ok else Status.not_reached,
-                                {**base, "F_s": float("nan"), "F_s_norm": float("nan"), "R_c0": float(np.sqrt(A0 / np.pi)),
-                                 "steps": end.state.step, "wall_s": end.wall_s},
-                                units=UNITS, message=f"adhesion phase: {msg}")
+    R_hat, w, base, A0, failed = _adhered(cfg, end, steady)
+    if failed:
+        return failed
+    s = cfg.solver
     st0 = end.state
     axis = _axis(a, b, st0.x)
     pull = PullForce(a, b, axis, None)
@@ -179,8 +191,8 @@ def pulloff_quasistatic(cfg, out: Path | None = None, vtk: bool = False) -> Expe
         masks = (contact.node_area[a.nodes] == 0.0, contact.node_area[b.nodes] == 0.0)
         pull.select = lambda x, masks=masks: masks
         pull.F = F
-        outcome, e = hold(sim, st, lambda q: area() < cfg.dpa.detach_fraction * A0, s.F_tol, s.equilibrium_time,
-                          progress=f"dpa hold F={F:.3f} nN", started=started)
+        outcome, e = hold(sim, st, lambda q: area() < cfg.dpa.detach_fraction * A0, s.F_tol,
+                          s.equilibrium_time, progress=f"dpa hold F={F:.3f} nN", started=started)
         q = e.state
         rows.append((F, float(np.sqrt(area() / np.pi)), outcome, q.t - st.t, q.step - st.step))
         return Hold(F, outcome, q, e)
@@ -225,7 +237,7 @@ def contact_radius(cfg, out: Path | None = None, vtk: bool = False) -> Experimen
         mB[measure.top_nodes(st0.x[b.nodes], axis, cfg.dpa.top_fraction)] = True
         pull = PullForce(a, b, axis, lambda x, mA=mA, mB=mB: (mA, mB), F=float(F))
         sim = _pull_simulation([*doublet_terms(cfg, a, b, contact), pull], cfg, wall)
-        lost = lambda st: 0.5 * (contact.contact_area(a) + contact.contact_area(b)) < cfg.dpa.detach_fraction * A0
+        lost = lambda st: contact.contact_area(a) + contact.contact_area(b) < 2.0 * cfg.dpa.detach_fraction * A0
 
         series = None
         if vtk and out is not None:

@@ -75,29 +75,32 @@ def run_dynamic(cfg, out: Path | None = None, vtk: bool = False) -> ExperimentRe
             rows.append((st.t, pip.dP, pip.aspirated_length(st.x, ma.L_p_from), cell.volume(st.x) / cell.V_star - 1.0))
             last["t"] = st.t
 
-    def stop(st: State):
-        # called after each step: the pressure that acted during the step was pip.dP
+    def tongue_reached_R_p(st: State):
+        """Stop: L_p ≥ R_p (P_c interpolated between the two steps that bracket it), or ΔP past
+        P_max. Reads the pressure that acted during the step; changes no load."""
         L = pip.aspirated_length(st.x, ma.L_p_from)
         dP = pip.dP
         if L >= R_p:
-            # interpolate ΔP at L_p = R_p between the previous and this step
             L0, P0 = last["L_p"], last["dP"]
             event["P_c"] = P0 + (dP - P0) * (R_p - L0) / (L - L0) if L > L0 else dP
             event["L_p"] = L
             return Status.ok
         last["L_p"], last["dP"] = L, dP
-        if dP > ma.P_max:
-            return Status.not_reached
-        rate = ma.rate * (ma.slow_factor if L >= ma.slow_fraction * R_p else 1.0)
-        pip.dP = dP + rate * st.dt           # ΔP = rate·t: the load follows the step taken
-        return None
+        return Status.not_reached if dP > ma.P_max else None
+
+    def ramp(st: State) -> None:
+        """Control: ΔP grows by rate × the step taken (ΔP = rate·t), slowed by slow_factor once
+        L_p ≥ slow_fraction·R_p."""
+        rate = ma.rate * (ma.slow_factor if last["L_p"] >= ma.slow_fraction * R_p else 1.0)
+        pip.dP += rate * st.dt
 
     series = None
     if vtk and out is not None:
         from cellshell.io import VTKSeries
         series = VTKSeries(Path(out) / "vtk", "cell")
     max_time = min(cfg.solver.max_time, ma.P_max / (ma.rate * ma.slow_factor) * 1.05 + 1.0)
-    end = run_protocol(sim, State(x, np.zeros_like(x)), stop, max_time=max_time, observe=observe,
+    end = run_protocol(sim, State(x, np.zeros_like(x)), tongue_reached_R_p, control=ramp, max_time=max_time,
+                       observe=observe,
                        vtk=series, vtk_every=cfg.output.vtk_every, faces=cell.ref.faces,
                        point_data=lambda st: {"velocity": st.v}, progress="ma", started=started)
     st = end.state

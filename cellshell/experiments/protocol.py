@@ -1,6 +1,9 @@
 """The loop every experiment runs: step a state, observe it, stop on a named condition.
 
-``run_protocol`` maps the ways a run can end to :class:`Status`: a stop condition returns
+``run_protocol`` steps, then per step: ``observe(state)`` (records), ``stop(state)`` (the end
+condition; it reads the load that acted during the step and changes nothing) and, if the run
+goes on, ``control(state)`` (sets the load for the next step, e.g. a ramp by rate × the step
+taken, ``state.dt``). It maps the ways a run can end to :class:`Status`: a stop condition returns
 ``Status.ok`` (event reached) or ``Status.not_reached`` (protocol limit hit); :class:`Diverged`
 becomes ``diverged``, :class:`WallTimeout` ``timeout``, and passing ``max_time`` (simulated
 seconds) ``not_reached``. VTK frames are written every ``vtk_every`` simulated seconds
@@ -31,7 +34,8 @@ class ProtocolEnd:
 
 
 def run_protocol(sim: Simulation, state: State, stop: StopCondition, *, max_time: float,
-                 observe: Callable[[State], None] | None = None, vtk=None, vtk_every: float = 0.0,
+                 observe: Callable[[State], None] | None = None,
+                 control: Callable[[State], None] | None = None, vtk=None, vtk_every: float = 0.0,
                  faces: np.ndarray | None = None, point_data: Callable[[State], dict] | None = None,
                  progress: str | None = None, describe: Callable[[State], str] | None = None,
                  started: float | None = None) -> ProtocolEnd:
@@ -68,6 +72,8 @@ def run_protocol(sim: Simulation, state: State, stop: StopCondition, *, max_time
             if state.t >= max_time:
                 status, message = Status.not_reached, f"simulated-time cap of {max_time:g} s reached"
                 break
+            if control:
+                control(state)
             if progress and time.perf_counter() - last_report > 5.0:
                 last_report = time.perf_counter()
                 extra = f", {describe(state)}" if describe else ""

@@ -1,4 +1,4 @@
-"""Overdamped time integration: forces F(x), friction Λ(x), PCG for v, forward Euler (S27–S29).
+"""Overdamped time integration: forces F(x), friction Λ(x), PCG for v, Euler steps (S27–S29).
 
 An experiment builds a :class:`Simulation` from force terms and steps a :class:`State`
 (``state = sim.step(state)``). A term is any object with ``add(x, F, fb, t)`` that adds its
@@ -174,5 +174,5 @@ class Simulation:
         """From a ``cellshell.config`` solver section (dt, scheme, adaptive and its dx_tol, dt_min,
         dt_max, F_res, max_cg_iter, v_max, wall_timeout)."""
         return cls(terms=terms, dt=solver.dt, scheme=solver.scheme, adaptive=solver.adaptive,
-                   dx_tol=solver.dx_tol, dt_min=solver.dt_min, dt_max=solver.dt_max, F_res=solver.F_res, max_cg_iter=solver.max_cg_iter,
-                   v_max=solver.v_max, wall_timeout=solver.wall_timeout, **kw)
+                   dx_tol=solver.dx_tol, dt_min=solver.dt_min, dt_max=solver.dt_max, F_res=solver.F_res,
+                   max_cg_iter=solver.max_cg_iter, v_max=solver.v_max, wall_timeout=solver.wall_timeout, **kw)
