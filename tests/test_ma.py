@@ -132,7 +132,10 @@ def test_the_adaptive_step_agrees_with_the_papers_fixed_step(P_c):
 def test_a_nearly_liquid_cortex_follows_laplace_at_the_papers_dt_with_the_implicit_step(P_c):
     """E_c·t_c = γ/180 at Table S1's Δt = 0.75 ms: forward Euler diverges (a period-2 oscillation
     of the volume mode), the linearly implicit step gives the liquid-drop P_c within 3%, and
-    agrees within 1% with forward Euler at 0.3 ms, below its stability limit."""
+    agrees within 1% with forward Euler at 0.3 ms, below its stability limit. At 642 vertices
+    (tip torus not resolved) this cell's P_c depends on the ramp (0.143 kPa ten times slower,
+    docs/validation.md): the test is of the step at the paper's protocol; the rate-free liquid
+    limit is tests/test_quasistatic.py's, at 2562 vertices."""
     res = run_experiment("ma", load_config(QUICK, SOFT + ["solver.scheme=explicit"]))
     assert res.status.value == "diverged" and "period-2" in res.message, res.summary()
     P_ref = P_c_liquid_drop(0.9, 6.0, 3.5)

@@ -156,15 +156,18 @@ def run_quasistatic(cfg, out: Path | None = None, vtk: bool = False) -> Experime
     start = State(x, np.zeros_like(x))
     lo, hi, holds, status, message = critical_load(trial, start, ma.dP_step, ma.P_max, s.load_rtol)
     fold = float("nan")
-    if status == Status.ok:
+    bracketed = status == Status.ok
+    if bracketed:
         again = trial(hi.load, lo.state if lo else start, lost_at=2.0 * R_p)
         holds.append(again)
         fold = 1.0 if again.outcome == LOST else 0.0
+        if again.end.status in (Status.diverged, Status.timeout):     # the fold test itself failed
+            fold, status, message = float("nan"), again.end.status, again.end.message
     if series is not None:
         series.close()
     curve = pd.DataFrame(rows, columns=["dP", "L_p", "volume_error", "outcome", "hold_time", "steps"])
     last = holds[-1].state if holds else start
-    P_c = 0.5 * ((lo.load if lo else 0.0) + hi.load) if status == Status.ok else float("nan")
+    P_c = 0.5 * ((lo.load if lo else 0.0) + hi.load) if bracketed else float("nan")
     values = {"P_c": P_c, "P_c_lo": lo.load if lo else 0.0, "P_c_hi": hi.load if hi else float("nan"),
               "fold": fold, "holds": len(holds), "L_p": L_p(lo.state) if lo else 0.0, "R_p": R_p,
               "steps": int(curve["steps"].sum()), "sim_time": float(curve["hold_time"].sum()),
