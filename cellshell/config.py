@@ -153,7 +153,7 @@ class SolverParams(_Section):
     F_tol: Quantity("nN", gt=0) = _f(1e-4, "quasistatic: an equilibrium has every node force below this")
     load_rtol: Quantity("", gt=0, lt=1) = _f(0.01, "quasistatic: relative width of the final bracket of P_c or F_s")
     equilibrium_time: Quantity("s", gt=0) = _f(
-        60.0, "quasistatic: simulated-time cap of one equilibrium search (then the load counts as not held)")
+        60.0, "quasistatic: simulated-time cap of one equilibrium search (a load survived that long counts as held)")
     F_res: Quantity("nN", gt=0) = _f(
         5e-5, "CG tolerance on the force residual (Table S3: 5 pN, too loose for the warm start: cellshell/solver/pcg.py)")
     max_cg_iter: int = Field(2000, gt=0, description="CG iteration cap per time step")

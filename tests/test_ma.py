@@ -86,6 +86,39 @@ def test_wall_force_and_drag_share_exactly_the_cell_area():
     assert np.all(np.linalg.eigvalsh(fb.diag) >= -1e-15)
 
 
+@pytest.mark.parametrize("where,center,rtol", [
+    ("flat face", (6.0, 0.0, -0.4), 1e-6),       # δ = 0.1 behind the face z = −0.5 (R_o = 8)
+    ("tip torus", (4.0, 0.0, -0.49), 0.03),      # δ = 0.01 into the torus, 0.49 below its centre circle
+])
+def test_implicit_wall_stiffness_is_the_stiffness_of_a_rigid_push(where, center, rtol):
+    """The linearly implicit step puts h·k_p·A_p·n̂n̂ᵀ of every wall probe into the friction
+    matrix (S31). For a rigid translation ε·ẑ of a tiny cell in the wall that is its stiffness:
+    −dF_z/dε = Σ k_p·A_p·n_z² = Σ_i (Λ_h − Λ_0)_zz/h, exactly on the flat tip face and up to the
+    turning of the torus normal, δ/(R_r − δ) = 2 %, on the torus."""
+    from cellshell.contact.pipette import Pipette
+    from cellshell.mesh import icosphere
+    from cellshell.model import Cell, CellMaterial
+    from cellshell.solver.friction import FrictionBuilder
+
+    cell = Cell(icosphere(642, 0.002), CellMaterial(R=0.002))
+    pip = Pipette(R_p=3.5, R_r=0.5, z_m=0.0, k_p=40.0, lambda_n_p=5.0, lambda_t_p=0.1, cell=cell, R_o=8.0)
+    x = cell.ref.vertices + np.array(center)
+    h, eps = 1e-3, 1e-7
+
+    def wall(x, implicit):
+        F = np.zeros_like(x)
+        fb = FrictionBuilder(len(x), dt=h, implicit=implicit)
+        cell.geometry(x)
+        pip.add(x, F, fb, 0.0)
+        return F, fb.diag
+
+    k_implicit = (wall(x, True)[1] - wall(x, False)[1])[:, 2, 2].sum() / h
+    dz = np.array([0.0, 0.0, eps])
+    k_fd = -(wall(x + dz, False)[0][:, 2].sum() - wall(x - dz, False)[0][:, 2].sum()) / (2 * eps)
+    assert k_fd > 0, where
+    assert k_implicit == pytest.approx(k_fd, rel=rtol), (where, k_implicit, k_fd)
+
+
 def test_liquid_drop_limit_follows_laplace(P_c):
     """E_c, k_b → 0, γ = 0.9: P_c = 2γ(1/R_p − 1/R_c) within 5% (R_c from the conserved volume).
 

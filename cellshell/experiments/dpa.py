@@ -79,6 +79,11 @@ def _pull_simulation(terms, cfg, wall_so_far: float) -> Simulation:
     return Simulation.from_config(terms, cfg.solver, wall_start=time.perf_counter() - wall_so_far)
 
 
+def _contact_area(contact, a, b) -> float:
+    """A_c of the doublet: the mean of the two cells' contact areas (µm²)."""
+    return 0.5 * (contact.contact_area(a) + contact.contact_area(b))
+
+
 def _axis(a, b, x):
     d = b.centroid(x) - a.centroid(x)
     return d / np.linalg.norm(d)
@@ -119,7 +124,7 @@ def pulloff(cfg, out: Path | None = None, vtk: bool = False) -> ExperimentResult
 
     dpa = cfg.dpa
 
-    area = lambda: 0.5 * (contact.contact_area(a) + contact.contact_area(b))
+    area = lambda: _contact_area(contact, a, b)
 
     def record(st: State) -> None:
         """Observe: a history row (t, F, R_c, separation) every 0.1 s."""
@@ -181,7 +186,7 @@ def pulloff_quasistatic(cfg, out: Path | None = None, vtk: bool = False) -> Expe
     axis = _axis(a, b, st0.x)
     pull = PullForce(a, b, axis, None)
     sim = for_equilibria(_pull_simulation([*doublet_terms(cfg, a, b, contact), pull], cfg, end.wall_s), s.F_tol)
-    area = lambda: 0.5 * (contact.contact_area(a) + contact.contact_area(b))
+    area = lambda: _contact_area(contact, a, b)
     rows = []
 
     def trial(F: float, st: State) -> Hold:
@@ -237,7 +242,7 @@ def contact_radius(cfg, out: Path | None = None, vtk: bool = False) -> Experimen
         mB[measure.top_nodes(st0.x[b.nodes], axis, cfg.dpa.top_fraction)] = True
         pull = PullForce(a, b, axis, lambda x, mA=mA, mB=mB: (mA, mB), F=float(F))
         sim = _pull_simulation([*doublet_terms(cfg, a, b, contact), pull], cfg, wall)
-        lost = lambda st: contact.contact_area(a) + contact.contact_area(b) < 2.0 * cfg.dpa.detach_fraction * A0
+        lost = lambda st: _contact_area(contact, a, b) < cfg.dpa.detach_fraction * A0
 
         series = None
         if vtk and out is not None:

@@ -106,11 +106,11 @@ class FrictionBuilder:
             self._blocks.append(blocks)
 
     def add_rank_one(self, u: np.ndarray, c: float) -> None:
-        """Λ += c·u·uᵀ for u (N,3) (a copy is kept) and c ≥ 0 in nN·s/µm per (unit of u)²."""
+        """Λ += c·u·uᵀ for u (N,3) and c ≥ 0 in nN·s/µm per (unit of u)²; :meth:`build` copies u."""
         if c < 0.0:
             raise ValueError("a rank-one part must be positive semi-definite (c >= 0)")
         if c > 0.0:
-            self._lr_u.append(np.array(u, dtype=np.float64))
+            self._lr_u.append(np.asarray(u, dtype=np.float64))
             self._lr_c.append(float(c))
 
     def build(self) -> FrictionMatrix:

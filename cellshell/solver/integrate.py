@@ -106,7 +106,6 @@ class Simulation:
     timings: dict = field(default_factory=lambda: {"forces": 0.0, "pcg": 0.0}, repr=False)
     reversals: int = field(default=0, repr=False)
     error: float = field(default=0.0, repr=False)
-    F_max: float = field(default=float("inf"), repr=False)
 
     def friction_builder(self, n_nodes: int) -> FrictionBuilder:
         """An empty builder for this step: Δt, and whether the cell terms are implicit."""
@@ -119,27 +118,27 @@ class Simulation:
             term.add(x, F, fb, t)
         return F, fb.build()
 
-    def velocities(self, state: State) -> tuple[np.ndarray, int, float]:
-        """v (N,3) µm/s, CG iterations and residual nN at ``state``; sets ``F_max`` (nN)."""
+    def velocities(self, state: State) -> tuple[np.ndarray, int, float, float]:
+        """v (N,3) µm/s, CG iterations, CG residual nN and the largest node force nN at ``state``."""
         t0 = time.perf_counter()
         F, L = self.forces_and_friction(state.x, state.t)
         t1 = time.perf_counter()
         if not np.isfinite(F).all():
             raise Diverged(f"non-finite force at t = {state.t:.4g} s")
-        self.F_max = float(np.sqrt((F * F).sum(axis=1)).max()) if len(F) else 0.0
+        F_max = float(np.sqrt((F * F).sum(axis=1)).max()) if len(F) else 0.0
         v, it, res = pcg(L, F, state.v, self.F_res, self.max_cg_iter)
         self.timings["forces"] += t1 - t0
         self.timings["pcg"] += time.perf_counter() - t1
         if not np.isfinite(res) or not np.isfinite(v).all():
             raise Diverged(f"conjugate gradient failed (friction matrix not positive definite?) at t = {state.t:.4g} s")
-        return v, it, res
+        return v, it, res, F_max
 
     def step(self, state: State) -> State:
         """One step x(t + Δt) = x(t) + Δt·v: forward Euler (S29) with Λ·v = F(x), or linearly
         implicit with (Λ + Δt·H)·v = F(x) (``scheme = "implicit"``; H below)."""
         if self.wall_timeout is not None and time.perf_counter() - self.wall_start > self.wall_timeout:
             raise WallTimeout(f"wall-clock limit of {self.wall_timeout:g} s reached at t = {state.t:.4g} s")
-        v, it, res = self.velocities(state)
+        v, it, res, F_max = self.velocities(state)
         vmax = float(np.sqrt((v**2).sum(axis=1)).max())
         if vmax > self.v_max:
             raise Diverged(f"node speed {vmax:.3g} µm/s exceeds v_max = {self.v_max:g} µm/s at t = {state.t:.4g} s")
@@ -148,7 +147,7 @@ class Simulation:
         if self.adaptive:
             self._adapt(v, state)
         return replace(state, x=state.x + dt * v, v=v, t=state.t + dt, step=state.step + 1, dt=dt,
-                       cg_iters=it, residual=res, F_max=self.F_max)
+                       cg_iters=it, residual=res, F_max=F_max)
 
     def _adapt(self, v: np.ndarray, state: State) -> None:
         """Choose the next step from the local error of the step that led to ``state``."""

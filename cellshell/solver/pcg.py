@@ -162,5 +162,5 @@ def pcg(L: FrictionMatrix, F: np.ndarray, v0: np.ndarray | None = None, F_res: f
     """
     if v0 is None:
         v0 = np.zeros_like(F)
-    return pcg_kernel(L.diag, L.pairs, L.blocks, L.lr_u, L.lr_c, np.ascontiguousarray(F), np.ascontiguousarray(v0),
-                      float(F_res), int(max_iter))
+    return pcg_kernel(L.diag, L.pairs, L.blocks, L.lr_u, L.lr_c, np.ascontiguousarray(F),
+                      np.ascontiguousarray(v0), float(F_res), int(max_iter))
