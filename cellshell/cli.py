@@ -47,7 +47,7 @@ def _keys_epilog() -> str:
 app = typer.Typer(
     name="cellshell",
     help="Cells as triangulated elastic, contractile shells (Smeets et al. 2019): micropipette and "
-         "dual pipette aspiration, compression between plates, spreading on a plane. " + UNITS_HELP,
+         "dual pipette aspiration, compression between plates, spreading on a plane, optical tweezers. " + UNITS_HELP,
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
@@ -135,13 +135,13 @@ def _human_summary(summary: dict[str, Any], units: dict[str, str], out: Path) ->
     return "\n".join(lines)
 
 
-EXPERIMENT_HELP = "relax | ma | adhere | dpa | compress | spread (or any registered experiment)."
+EXPERIMENT_HELP = "relax | ma | adhere | dpa | compress | spread | tweezers (or any registered experiment)."
 OUT_HELP = "Output folder (default results/<experiment>-<timestamp>)."
 JSON_HELP = "Print exactly one JSON object (the result summary) on stdout; logs go to stderr."
 VTK_HELP = "Write VTK frames (.vtu + .pvd for ParaView, lengths in µm); frame spacing: output.vtk_every (s)."
 MODE_HELP = "dpa only: pulloff | contact-radius (same as -s dpa.mode=...)."
-FORCES_HELP = ("dpa and compress: forces in nN, comma-separated, e.g. 0,1,2 (same as -s dpa.forces=... or "
-               "-s compress.forces=...; dpa: pulling, compress: on the top plate, positive compresses).")
+FORCES_HELP = ("dpa, compress and tweezers: forces in nN, comma-separated, e.g. 0,1,2 (same as -s <experiment>.forces=...; "
+               "dpa: pulling, compress: on the top plate, positive compresses, tweezers: on the bead, outward).")
 
 
 @app.command("run", epilog=_keys_epilog())
@@ -168,8 +168,8 @@ def run(
     overrides = list(set_ or [])
     if mode is not None and experiment != "dpa":
         fail(f"--mode applies to the dpa experiment only (got experiment {experiment!r})")
-    if forces is not None and experiment not in ("dpa", "compress"):
-        fail(f"--forces applies to the dpa and compress experiments only (got experiment {experiment!r})")
+    if forces is not None and experiment not in ("dpa", "compress", "tweezers"):
+        fail(f"--forces applies to the dpa, compress and tweezers experiments only (got experiment {experiment!r})")
     if mode is not None:
         overrides.append(f"dpa.mode={mode}")
     if forces is not None:

@@ -19,6 +19,7 @@ from __future__ import annotations
 import copy
 import difflib
 import json
+import math
 import sys
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -257,6 +258,43 @@ class CompressConfig(_Section):
     hold_time: Quantity("s", gt=0) = _f(30.0, "hold each force at most this long (then not_reached)")
 
 
+class TweezersConfig(_Section):
+    """Optical tweezers on a spread cell (Fig. 5, Table S4): spread on a patch, relax, adhere a bead, pull it."""
+
+    L: Quantity("um", gt=0) = _f(10.0, "side of the square adhesive patch the cell spreads on (Table S4: 10)")
+    w_c: Quantity("nN/um", ge=0) = _f(0.8, "cell-substrate adhesion energy on the patch (Table S4: 0.8)")
+    w_background: Quantity("nN/um", ge=0) = _f(0.0, "cell-substrate adhesion energy outside the patch")
+    lambda_n_s: Quantity("kPa*s/um", ge=0) = _f(0.15, "normal cell-substrate friction (Table S4)")
+    lambda_t_s: Quantity("kPa*s/um", ge=0) = _f(0.15, "tangential cell-substrate friction (Table S4)")
+    relax: bool = _f(True, "relax the cortex's elastic stresses after spreading (the spread shape becomes its rest shape)")
+    k_anchor: Quantity("kPa/um", ge=0) = _f(
+        4000.0, "in-plane anchoring stiffness of the substrate contact during the pulls, per contact area (0 = none: "
+              "the cell slides)")
+    R_b: Quantity("um", gt=0) = _f(1.8, "bead radius (Table S4: diameter 3.6)")
+    lambda_n_b: Quantity("kPa*s/um", ge=0) = _f(0.2, "normal cell-bead friction (Table S4)")
+    lambda_t_b: Quantity("kPa*s/um", ge=0) = _f(0.2, "tangential cell-bead friction (Table S4)")
+    k_trap: Quantity("nN/um", ge=0) = _f(
+        1.0, "stiffness of the optical trap across the pull during the pulls (0 = none: the bead may slide sideways)")
+    w_cb: Quantity("nN/um", gt=0) = _f(
+        0.517, "cell-bead adhesion energy: the first guess when calibrating, else the value used (paper: 0.517)")
+    calibrate: bool = _f(True, "tune w_cb until the mean bead contact radius is a_c")
+    a_c: Quantity("um", gt=0) = _f(1.59, "target cell-bead contact radius of the calibration (experiment: 1.59)")
+    a_c_rtol: Quantity("", gt=0, lt=1) = _f(0.02, "calibration: accepted relative deviation of the mean a_c")
+    calibrate_iter: int = Field(8, gt=0, description="calibration: largest number of w_cb trials")
+    w_cb_max: Quantity("nN/um", gt=0) = _f(5.0, "calibration: largest w_cb tried")
+    forces: Annotated[list[Quantity("nN")], BeforeValidator(_split_list)] = _f(
+        [0.05, 0.1, 0.15, 0.2], "pulling forces on the bead, held in turn, outward from the cell")
+    rotations: int = Field(5, gt=0, description="random mesh orientations (seeds mesh.rotation_seed + k, or k)")
+    gap: Quantity("um", ge=0) = _f(0.02, "initial distance of the cell to the substrate and of the bead to the cell (< contact.h0)")
+    steady_rate: Quantity("1/s", gt=0) = _f(1e-3, "adhesion phases: relative contact-area change per s counted as steady")
+    window: Quantity("s", gt=0) = _f(5.0, "adhesion phases: time window over which the contact-area change is measured")
+    min_time: Quantity("s", ge=0) = _f(1.0, "adhesion phases: simulate each at least this long")
+    max_time: Quantity("s", gt=0) = _f(120.0, "adhesion phases: simulated-time cap of each")
+    v_tol: Quantity("um/s", gt=0) = _f(2e-4, "held force: equilibrium once every node and the bead move slower than this")
+    min_hold: Quantity("s", ge=0) = _f(0.5, "held force: hold each at least this long")
+    hold_time: Quantity("s", gt=0) = _f(60.0, "held force: hold each at most this long (then not_reached)")
+
+
 class Config(_Section):
     """Everything a run needs; each section defaults to the S180 DPA set-up."""
 
@@ -272,6 +310,7 @@ class Config(_Section):
     dpa: DPAConfig = Field(default_factory=DPAConfig)
     spread: SpreadConfig = Field(default_factory=SpreadConfig)
     compress: CompressConfig = Field(default_factory=CompressConfig)
+    tweezers: TweezersConfig = Field(default_factory=TweezersConfig)
 
     @model_validator(mode="after")
     def _cross_checks(self) -> Config:
@@ -281,7 +320,8 @@ class Config(_Section):
         if self.ma.R_o is not None and not self.ma.R_o > self.ma.R_p + self.ma.R_r:
             raise ValueError(f"ma.R_o = {self.ma.R_o:g} µm must exceed ma.R_p + ma.R_r = "
                              f"{self.ma.R_p + self.ma.R_r:g} µm (the flat tip face lies outside the torus)")
-        for section, who in (("adhere", "cells"), ("spread", "the cell"), ("compress", "the plates")):
+        for section, who in (("adhere", "cells"), ("spread", "the cell"), ("compress", "the plates"),
+                             ("tweezers", "the substrate and the bead")):
             gap = getattr(self, section).gap
             if not gap < self.contact.h0:
                 raise ValueError(f"{section}.gap = {gap:g} µm must be smaller than contact.h0 = "
@@ -292,6 +332,19 @@ class Config(_Section):
         if not self.compress.forces:
             raise ValueError("compress.forces is empty; give at least one force in nN on the top plate "
                              "(e.g. compress.forces=[0, 1, 2] or --forces 0,1,2)")
+        tw, R = self.tweezers, self.cell.R
+        if not tw.R_b < R:
+            raise ValueError(f"tweezers.R_b = {tw.R_b:g} µm must be smaller than cell.R = {R:g} µm "
+                             "(the bead is pressed against the side of the cell)")
+        if not tw.a_c < tw.R_b:
+            raise ValueError(f"tweezers.a_c = {tw.a_c:g} µm must be smaller than tweezers.R_b = {tw.R_b:g} µm "
+                             "(no adhesion gives a contact radius as large as the bead)")
+        if not tw.L ** 2 < 2.0 * math.pi * R ** 2:
+            raise ValueError(f"tweezers.L = {tw.L:g} µm: a {tw.L:g} µm square patch is larger than the cell can "
+                             f"cover (L² must be below 2πR² = {2 * math.pi * R**2:.1f} µm², R = cell.R)")
+        if not tw.forces:
+            raise ValueError("tweezers.forces is empty; give at least one pulling force in nN on the bead "
+                             "(e.g. tweezers.forces=[0.1, 0.2])")
         s = self.solver
         if s.adaptive and not s.dt_min <= s.dt_max:
             raise ValueError(f"solver.dt_min = {s.dt_min * 1e3:g} ms must not exceed solver.dt_max = "

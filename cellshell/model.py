@@ -80,18 +80,34 @@ class Cell:
         self.edges = np.ascontiguousarray(ref.edges + offset)
         self.hinges = np.ascontiguousarray(ref.hinges + offset)
         x0 = ref.vertices
-        self.d0, self.k_s = spring_constants(x0, ref.faces, ref.edges, ref.edge_faces, m.E_c, m.t_c)
-        theta0 = dihedral_angles(x0, ref.hinges)   # rest angles θ* (S9)
+        self.Y_t = float(Y_t)
+        self._set_rest_shape(x0)
         self.k_b = bending_rigidity(m.E_c, m.t_c, m.nu_c)
         self.V_star = volume(x0, ref.faces)
         self.A0 = face_normals_areas(x0, ref.faces)[1].sum()
         self.P0 = osmotic_pressure(m.gamma, self.A0, self.V_star)
         self.lambda_l = liquid_drag_coefficient(m.eta_l, m.R)
         self.visc_blocks = cortex_viscosity_blocks(len(self.edges), m.t_c, m.eta_c)
+        self._geom = (None, None, None)
+
+    def _set_rest_shape(self, x0: np.ndarray) -> None:
+        """Rest lengths d* and stiffnesses k_s (S7–S8), rest angles θ* (S9) and the tangential
+        springs' constants from the shape x0 (n,3), in this cell's local node order."""
+        ref, m = self.ref, self.material
+        self.d0, self.k_s = spring_constants(x0, ref.faces, ref.edges, ref.edge_faces, m.E_c, m.t_c)
+        theta0 = dihedral_angles(x0, ref.hinges)   # rest angles θ* (S9)
         self.cos0, self.sin0 = np.cos(theta0), np.sin(theta0)
         # tangential regularisation springs (mesh.tangential_stiffness, 2D modulus Y_t nN/µm)
-        self.k_t = spring_constants(x0, ref.faces, ref.edges, ref.edge_faces, Y_t, 1.0)[1] if Y_t > 0 else None
-        self._geom = (None, None, None)
+        self.k_t = (spring_constants(x0, ref.faces, ref.edges, ref.edge_faces, self.Y_t, 1.0)[1]
+                    if self.Y_t > 0 else None)
+
+    def relax_stresses(self, x: np.ndarray) -> None:
+        """Make the cortex's elastic stresses vanish at x (global array; this cell's rows): its
+        spring rest lengths and stiffnesses (S7–S8) and hinge rest angles (S9) become those of
+        the present shape. The active tension γ (S17), the rest volume V* and the osmotic
+        pressure P° (S18–S19) stay: the cytoplasm keeps its volume. Used by the tweezers
+        set-up, where the cell has spread slowly enough for its cortex to remodel."""
+        self._set_rest_shape(np.ascontiguousarray(x[self.nodes], dtype=float))
 
     @property
     def nodes(self) -> slice:

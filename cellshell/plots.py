@@ -8,6 +8,20 @@
   from a ``compress`` run folder, with the fitted F = c·εⁿ + F_0 and the Hertzian n = 3/2.
 - :func:`plot_spread`: Fig. S6 — flatness r_max/R against R²w/(2k_b) from a ``spread`` sweep,
   with the ideal-vesicle threshold (1 in the paper's k_b; √3/2 in the hinges' κ).
+- :func:`plot_spread_K`: Fig. S7 — ½K·ΔV²/V* ÷ w·A_c and ΔV/V* against K (``sweep_spread_K``).
+- :func:`plot_spread_mesh`: Fig. S8 — R_c relative to the finest mesh against N_v
+  (``sweep_spread_mesh``).
+- :func:`plot_interfacial`: Fig. S9 / Table S5 — A_c/(4πR²) against w_cc/γ per γ_cc/γ with the
+  fitted plane of :func:`cellshell.fits.interfacial_fit` (``sweep_adhere_gamma_cc``).
+- :func:`plot_tweezers`: Fig. 5b — E_app (Eq. 3) and the bead contact radius a_c against R from a
+  ``tweezers`` sweep over ``cell.R``.
+- :func:`plot_dpa_kappa`: Fig. 3 — F̄_s = F_s/(πR̂w) against κ = t_c·√(E_c/(R̂w)) with the BWdG,
+  JKR, DMT, Maugis–Dugdale and shell (Eq. 1) references (``sweep_dpa_fig3``).
+- :func:`plot_dpa_w`: Fig. 4a — F_s and F̄_s against w with πR̂w, 1.5πR̂w, 2πR̂w and the
+  Maugis–Dugdale pull-off (``sweep_dpa_w``).
+
+The ``*_data`` functions return the numbers each of the last six draws (one row per point or
+per swept value), read from the sweep folder's parts; γ, R, w, … come from each point's config.
 """
 
 from __future__ import annotations
@@ -274,4 +288,479 @@ def plot_spread(sweep_dir: str | Path, out: str | Path | None = None) -> list[Pa
     return _save(fig, Path(out) if out else sweep_dir / "plots" / "spread_flatness")
 
 
-__all__ = ["plot_surface", "plot_ma", "plot_compress", "plot_spread", "label"]
+
+
+# --------------------------------------------------------------------------------------------
+# Figs. S7–S9, 3, 4a and 5b from sweep folders
+# --------------------------------------------------------------------------------------------
+
+#: the paper's numbers drawn as references (Table S5; Fig. 5b and its text)
+PAPER_TABLE_S5 = {"a0": (0.0004, 0.001), "a1": (0.0275, 0.001), "a2": (0.345, 0.005)}
+TWEEZERS_EXPERIMENT_PA = (600.0, 140.0)     # E_app of mature adhesions, mean ± SD (Pa)
+TWEEZERS_PAPER = (7.0, 688.4)               # (R µm, E_app Pa) of the paper's simulation
+TWEEZERS_A_C = 1.59                         # µm, the observed bead contact radius
+CHU_MEAN_FS_NORM = 1.75                     # Fig. 4a text: mean F̄_s of the DPA data of Chu et al.
+#: F̄_s of the BWdG, JKR and DMT limits with their line style and colour
+_LIMITS = ((1.0, "BWdG", ":", "0.35"), (1.5, "JKR", "--", "C1"), (2.0, "DMT", "--", "C2"))
+
+
+def _sweep_rows(sweep_dir: Path, experiment: str, command: str, config: str,
+                need: tuple[str, ...]):
+    """(ok rows with finite ``need`` columns, units) of a sweep folder of ``experiment``;
+    :class:`SweepError` naming what ``plot COMMAND`` expects otherwise."""
+    import pandas as pd
+
+    from cellshell.sweep.store import read_results
+
+    hint = f"plot {command} reads a '{experiment}' sweep folder ({config})"
+    if not (sweep_dir / "parts").is_dir():
+        raise SweepError(f"{sweep_dir}: not a sweep folder (no parts/); {hint}")
+    df, units = read_results(sweep_dir)
+    if df.empty:
+        raise SweepError(f"{sweep_dir}: no point has finished yet; {hint}")
+    kinds = sorted({str(k) for k in df["experiment"].dropna()})
+    if kinds != [experiment]:
+        raise SweepError(f"{sweep_dir}: a sweep of {', '.join(map(repr, kinds)) or 'no experiment'}; {hint}")
+    missing = [c for c in need if c not in df.columns]
+    if missing:
+        raise SweepError(f"{sweep_dir}: no column {', '.join(missing)}; {hint}")
+    total = len(df)
+    df = df[df["status"] == "ok"].copy()
+    for c in need:
+        df[c] = pd.to_numeric(df[c], errors="coerce")
+    df = df[np.isfinite(df[list(need)].to_numpy(float)).all(axis=1)]
+    if df.empty:
+        raise SweepError(f"{sweep_dir}: no point ended 'ok' with {', '.join(need)}; {hint}")
+    df = df.reset_index(drop=True)
+    df.attrs.update(total=total, left_out=total - len(df))
+    return df, units
+
+
+def _footnote(fig, attrs: dict) -> None:
+    """'k of n points left out' under the figure when some parts did not end ok with a value."""
+    if attrs.get("left_out"):
+        fig.text(0.01, -0.01, f"{attrs['left_out']} of {attrs['total']} points left out (status not ok "
+                 "or no value)", fontsize=7, color="C3", ha="left", va="top")     # below: saved "tight"
+
+
+def _from_config(df, *keys: str, default: float = np.nan) -> dict[str, np.ndarray]:
+    """Canonical values of dotted ``keys`` from each row's ``config_json`` (NaN where null)."""
+    import json
+
+    out: dict[str, list] = {k: [] for k in keys}
+    for cj in df["config_json"]:
+        c = json.loads(cj)
+        for k in keys:
+            v = c
+            for part in k.split("."):
+                v = v.get(part) if isinstance(v, dict) else None
+            out[k].append(default if v is None else v)
+    return {k: np.asarray(v, dtype=float) for k, v in out.items()}
+
+
+def _by_value(x: np.ndarray, ys: dict[str, np.ndarray]):
+    """One row per distinct x (sorted): x, n, and mean and SD (ddof 1; 0 for one point) of each y."""
+    import pandas as pd
+
+    d = pd.DataFrame({"x": x, **ys}).groupby("x")
+    out = pd.DataFrame({"x": np.asarray(sorted(d.groups), float)})
+    out["n"] = d.size().to_numpy()
+    for k in ys:
+        out[k] = d[k].mean().to_numpy()
+        out[f"{k}_sd"] = d[k].std(ddof=1).fillna(0.0).to_numpy()
+    return out
+
+
+def _one(values: np.ndarray) -> float | None:
+    """The common value of ``values`` (relative tolerance 1e-9), or None if they differ."""
+    v = np.asarray(values, float)
+    return float(v[0]) if len(v) and np.allclose(v, v[0], rtol=1e-9, atol=0.0) else None
+
+
+def _factor(units: dict[str, str], column: str, target: str, assumed: str) -> float:
+    """Factor that takes ``column`` (unit from the folder's metadata, else ``assumed``) to ``target``."""
+    from cellshell.units import UnitError, to_canonical
+
+    unit = units.get(column) or assumed
+    try:
+        return to_canonical(f"1 {unit}", target)
+    except UnitError as e:
+        raise SweepError(f"column {column} is in {unit!r}, not convertible to {target}: {e}") from None
+
+
+def spread_K_data(sweep_dir: str | Path):
+    """Fig. S7 numbers: per K (kPa), the mean and SD of energy_ratio = ½K·ΔV²/V* ÷ w·A_c and of
+    volume_change = ΔV/V* over the points (columns K, n, energy_ratio, energy_ratio_sd,
+    volume_change, volume_change_sd)."""
+    sweep_dir = Path(sweep_dir)
+    df, units = _sweep_rows(sweep_dir, "spread", "spread-K", "configs/sweep_spread_K.yaml",
+                            ("cell.K", "energy_ratio", "volume_change"))
+    k = _factor(units, "cell.K", "kPa", "kPa")
+    out = _by_value(df["cell.K"].to_numpy(float) * k, {"energy_ratio": df["energy_ratio"].to_numpy(float),
+                                                       "volume_change": df["volume_change"].to_numpy(float)})
+    out = out.rename(columns={"x": "K"})
+    out.attrs.update(df.attrs)
+    return out
+
+
+def plot_spread_K(sweep_dir: str | Path, out: str | Path | None = None) -> list[Path]:
+    """Fig. S7 from a ``spread`` sweep over ``cell.K``: the hydrostatic-to-adhesion energy ratio
+    ½K·ΔV²/V* ÷ w·A_c (black, left) and ΔV/V* (blue, right) against K (log axis)."""
+    sweep_dir = Path(sweep_dir)
+    d = spread_K_data(sweep_dir)
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    ax.errorbar(d.K, d.energy_ratio, yerr=d.energy_ratio_sd, fmt="o-", color="k", capsize=3)
+    ax.set_xscale("log")
+    if (d.energy_ratio > 0).all():
+        ax.set_yscale("log")
+    ax.set_xlabel("bulk modulus K (kPa)")
+    ax.set_ylabel("½K·ΔV²/V* ÷ w·A_c")
+    ax2 = ax.twinx()
+    ax2.errorbar(d.K, d.volume_change, yerr=d.volume_change_sd, fmt="s--", color="C0", capsize=3)
+    ax2.set_ylabel("ΔV/V*", color="C0")
+    ax2.tick_params(axis="y", colors="C0")
+    ax.set_title("Fig. S7: hydrostatic against adhesion energy", fontsize=10)
+    _footnote(fig, d.attrs)
+    return _save(fig, Path(out) if out else sweep_dir / "plots" / "spread_K")
+
+
+def spread_mesh_data(sweep_dir: str | Path):
+    """Fig. S8 numbers: per N_v, the mean and SD of R_c (µm) and R_c_rel = R_c/R_c,ref with
+    R_c,ref the mean R_c at the largest N_v that finished (the paper: 40962 vertices); columns
+    N_v, n, R_c, R_c_sd, R_c_rel, R_c_rel_sd, and the reference N_v in ``attrs["N_ref"]``."""
+    sweep_dir = Path(sweep_dir)
+    df, units = _sweep_rows(sweep_dir, "spread", "spread-mesh", "configs/sweep_spread_mesh.yaml",
+                            ("mesh.vertices", "R_c"))
+    k = _factor(units, "R_c", "um", "um")
+    out = _by_value(df["mesh.vertices"].to_numpy(float), {"R_c": df["R_c"].to_numpy(float) * k})
+    if len(out) < 2:
+        raise SweepError(f"{sweep_dir}: finished points at one mesh size only (N_v = {out.x[0]:.0f}); "
+                         "plot spread-mesh reads a sweep over mesh.vertices (configs/sweep_spread_mesh.yaml)")
+    ref = float(out.R_c.iloc[-1])
+    if not ref > 0:
+        raise SweepError(f"{sweep_dir}: R_c = {ref:g} µm at the finest mesh (N_v = {out.x.iloc[-1]:.0f}); "
+                         "nothing to divide by")
+    out["R_c_rel"] = out.R_c / ref
+    out["R_c_rel_sd"] = out.R_c_sd / ref
+    out = out.rename(columns={"x": "N_v"})
+    out["N_v"] = out.N_v.astype(int)
+    out.attrs.update(df.attrs)
+    out.attrs["N_ref"] = int(out.N_v.iloc[-1])
+    return out
+
+
+def plot_spread_mesh(sweep_dir: str | Path, out: str | Path | None = None) -> list[Path]:
+    """Fig. S8 from a ``spread`` sweep over ``mesh.vertices``: R_c/R_c,ref against N_v (log axis),
+    with the line at 1, a ±5 % band, and the paper's meshes (2562 and 10242 vertices) marked."""
+    sweep_dir = Path(sweep_dir)
+    d = spread_mesh_data(sweep_dir)
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(5, 4))
+    ax.axhspan(0.95, 1.05, color="0.85", label="±5 %")
+    ax.axhline(1.0, color="k", lw=0.8)
+    for n in (2562, 10242):
+        ax.axvline(n, color="C1", ls=":", lw=1)
+    ax.errorbar(d.N_v, d.R_c_rel, yerr=d.R_c_rel_sd, fmt="o-", color="k", capsize=3,
+                label="R_c (sweep)")
+    ax.plot([], [], color="C1", ls=":", label="meshes of the paper (2562, 10242)")
+    ax.set_xscale("log")
+    ax.set_xlabel("N_v (vertices; 2N_v − 4 triangles)")
+    ax.set_ylabel(f"R_c / R_c(N_v = {d.attrs['N_ref']})")
+    ax.set_title(f"Fig. S8: R_c(N_v = {d.attrs['N_ref']}) = {d.R_c.iloc[-1]:.3g} µm", fontsize=10)
+    ax.legend(fontsize=8)
+    _footnote(fig, d.attrs)
+    return _save(fig, Path(out) if out else sweep_dir / "plots" / "spread_mesh")
+
+
+def interfacial_data(sweep_dir: str | Path):
+    """Fig. S9 / Table S5 numbers: (rows, fit). ``rows``: per point w_cc = contact.w and γ_cc
+    (nN/µm), γ = cell.gamma and R = cell.R from the point's config, A_c (µm²),
+    x = w_cc/γ, g = γ_cc/γ, y = A_c/(4πR²). ``fit``: :func:`cellshell.fits.interfacial_fit`
+    (a0, a1, a2, their SEs, n) of y = a0 + a1·g + a2·x; with γ or R differing between points
+    each row is normalised by its own (the fit sees the same x, g, y)."""
+    import pandas as pd
+
+    from cellshell.fits import interfacial_fit
+
+    sweep_dir = Path(sweep_dir)
+    df, units = _sweep_rows(sweep_dir, "adhere", "interfacial", "configs/sweep_adhere_gamma_cc.yaml",
+                            ("contact.w", "contact.gamma_cc", "A_c"))
+    c = _from_config(df, "cell.gamma", "cell.R")
+    gamma, R = c["cell.gamma"], c["cell.R"]
+    if not ((gamma > 0).all() and (R > 0).all()):
+        raise SweepError(f"{sweep_dir}: cell.gamma must be > 0 at every point (A_c/(4πR²) is fitted "
+                         "against w_cc/γ and γ_cc/γ)")
+    w = df["contact.w"].to_numpy(float) * _factor(units, "contact.w", "nN/um", "nN/um")
+    g_cc = df["contact.gamma_cc"].to_numpy(float) * _factor(units, "contact.gamma_cc", "nN/um", "nN/um")
+    A = df["A_c"].to_numpy(float) * _factor(units, "A_c", "um^2", "um^2")
+    rows = pd.DataFrame({"w_cc": w, "gamma_cc": g_cc, "gamma": gamma, "R": R, "A_c": A,
+                         "x": w / gamma, "g": g_cc / gamma, "y": A / (4.0 * np.pi * R * R)})
+    rows.attrs.update(df.attrs)
+    g0, R0 = float(gamma[0]), float(R[0])
+    table = pd.DataFrame({"A_c": A * (R0 / R) ** 2, "contact.w": w * g0 / gamma,
+                          "contact.gamma_cc": g_cc * g0 / gamma})
+    try:
+        fit = interfacial_fit(table, g0, R0)
+    except ValueError as e:
+        raise SweepError(f"{sweep_dir}: {len(table)} finished points: {e}") from None
+    return rows, fit
+
+
+def plot_interfacial(sweep_dir: str | Path, out: str | Path | None = None) -> list[Path]:
+    """Fig. S9 / Table S5 from an ``adhere`` grid over ``contact.w`` and ``contact.gamma_cc``:
+    A_c/(4πR²) against w_cc/γ, one line per γ_cc/γ, the fitted plane a0 + a1·γ_cc/γ + a2·w_cc/γ
+    dashed, and the fit ± SE beside the paper's Table S5."""
+    sweep_dir = Path(sweep_dir)
+    rows, fit = interfacial_data(sweep_dir)
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(6.2, 4.6))
+    gs = np.unique(rows.g.round(12))
+    cmap = plt.get_cmap("viridis")
+    xs = np.linspace(0.0, rows.x.max() * 1.05, 50)
+    for j, g in enumerate(gs):
+        col = cmap(j / max(len(gs) - 1, 1))
+        r = rows[np.isclose(rows.g, g, rtol=1e-9)].sort_values("x")
+        ax.plot(r.x, r.y, "o-", color=col, ms=4, label=f"γ_cc/γ = {g:.3g}")
+        ax.plot(xs, fit["a0"] + fit["a1"] * g + fit["a2"] * xs, "--", color=col, lw=0.9)
+    ax.plot([], [], "--", color="0.4", lw=0.9, label="fitted plane")
+    ax.set_xlabel("w_cc/γ")
+    ax.set_ylabel("A_c/(4πR²)")
+    gamma, R = _one(rows.gamma), _one(rows.R)
+    where = (f"γ = {gamma:g} nN/µm" if gamma is not None else "γ of each point") + ", " + \
+        (f"R = {R:g} µm" if R is not None else "R of each point")
+    ax.set_title(f"Fig. S9: A_c/(4πR²) ≈ a0 + a1·γ_cc/γ + a2·w_cc/γ ({where})", fontsize=9)
+    p = PAPER_TABLE_S5
+    text = (f"fit, {fit['n']} points:\n"
+            + "\n".join(f"a{k} = {fit[f'a{k}']:.4f} ± {fit[f'a{k}_se']:.4f}" for k in range(3))
+            + "\npaper (Table S5):\n"
+            + "\n".join(f"a{k} = {p[f'a{k}'][0]:g} ± {p[f'a{k}'][1]:g}" for k in range(3)))
+    ax.text(1.03, 0.02, text, transform=ax.transAxes, fontsize=8, va="bottom", family="monospace")
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0))
+    _footnote(fig, rows.attrs)
+    return _save(fig, Path(out) if out else sweep_dir / "plots" / "interfacial")
+
+
+def tweezers_data(sweep_dir: str | Path):
+    """Fig. 5b numbers per point, sorted by R: R (µm), E_app and E_app_sd (Pa; SD over the
+    mesh rotations), a_c (µm), a_c_sd (µm, NaN if not recorded), w_cb (nN/µm, NaN if not
+    recorded). The folder's columns are read in their recorded units (kPa, µm, nN/µm assumed)."""
+    import pandas as pd
+
+    sweep_dir = Path(sweep_dir)
+    df, units = _sweep_rows(sweep_dir, "tweezers", "tweezers", "configs/sweep_tweezers_R.yaml",
+                            ("cell.R", "E_app", "a_c"))
+    kE = _factor(units, "E_app", "Pa", "kPa")
+    ka = _factor(units, "a_c", "um", "um")
+
+    def opt(col: str, target: str, assumed: str) -> np.ndarray:
+        """An optional column in ``target`` units (NaN where missing)."""
+        if col not in df.columns:
+            return np.full(len(df), np.nan)
+        return pd.to_numeric(df[col], errors="coerce").to_numpy(float) * _factor(units, col, target, assumed)
+
+    out = pd.DataFrame({
+        "R": df["cell.R"].to_numpy(float) * _factor(units, "cell.R", "um", "um"),
+        "E_app": df["E_app"].to_numpy(float) * kE,
+        "E_app_sd": opt("E_app_sd", "Pa", "kPa"),
+        "a_c": df["a_c"].to_numpy(float) * ka,
+        "a_c_sd": opt("a_c_sd", "um", "um"),
+        "w_cb": opt("w_cb", "nN/um", "nN/um"),
+    })
+    out = out.sort_values("R").reset_index(drop=True)
+    out.attrs.update(df.attrs)
+    return out
+
+
+def plot_tweezers(sweep_dir: str | Path, out: str | Path | None = None) -> list[Path]:
+    """Fig. 5b from a ``tweezers`` sweep over ``cell.R``: E_app = 3F_app/(8a_c·x_c) (Eq. 3, Pa,
+    error bars: SD over mesh rotations) against R with the experiment's 600 ± 140 Pa band and the
+    paper's 688 Pa at R = 7 µm; right panel: a_c against R with the observed 1.59 µm dotted."""
+    sweep_dir = Path(sweep_dir)
+    d = tweezers_data(sweep_dir)
+    plt = _pyplot()
+    fig, (ax, axa) = plt.subplots(1, 2, figsize=(9, 3.8), gridspec_kw={"width_ratios": [1.6, 1]})
+    m, s = TWEEZERS_EXPERIMENT_PA
+    ax.axhspan(m - s, m + s, color="C1", alpha=0.2, label=f"experiment {m:g} ± {s:g} Pa (mature adhesion)")
+    ax.axhline(m, color="C1", lw=0.8)
+    yerr = np.nan_to_num(d.E_app_sd.to_numpy(), nan=0.0)
+    ax.errorbar(d.R, d.E_app, yerr=yerr, fmt="o-", color="k", capsize=3, label="simulation (SD over rotations)")
+    ax.plot(*TWEEZERS_PAPER, "*", color="C3", ms=12, label=f"paper: {TWEEZERS_PAPER[1]:g} Pa at R = "
+            f"{TWEEZERS_PAPER[0]:g} µm")
+    ax.set_xlabel("cell radius R (µm)")
+    ax.set_ylabel("E_app (Pa)")
+    ax.set_title("Fig. 5b: E_app = 3F_app/(8a_c x_c) (Eq. 3)", fontsize=10)
+    ax.legend(fontsize=7)
+    aerr = np.nan_to_num(d.a_c_sd.to_numpy(), nan=0.0)
+    axa.errorbar(d.R, d.a_c, yerr=aerr, fmt="o-", color="k", capsize=3)
+    axa.axhline(TWEEZERS_A_C, color="C0", ls=":", label=f"observed a_c = {TWEEZERS_A_C:g} µm")
+    axa.set_xlabel("cell radius R (µm)")
+    axa.set_ylabel("bead contact radius a_c (µm)")
+    w = d.w_cb.dropna()
+    if len(w):
+        one = _one(w.to_numpy())
+        axa.set_title(f"w_cb = {one:.3g} nN/µm" if one is not None else
+                      f"w_cb = {w.min():.3g} … {w.max():.3g} nN/µm", fontsize=9)
+    axa.legend(fontsize=7)
+    fig.tight_layout()
+    _footnote(fig, d.attrs)
+    return _save(fig, Path(out) if out else sweep_dir / "plots" / "tweezers")
+
+
+def dpa_data(sweep_dir: str | Path, command: str = "dpa-kappa", config: str = "configs/sweep_dpa_fig3.yaml"):
+    """Fig. 3 / 4a numbers per finished pull-off point, from its F_s (nN) and its config:
+    R_hat = R/2 (two cells of radius R, µm), w = contact.w (nN/µm), F_s_norm = F_s/(πR̂w)
+    (:func:`cellshell.theory.F_s_norm`), kappa = t_c·√(E_c/(R̂w)) (:func:`cellshell.theory.kappa`),
+    gamma, E_c, t_c, nu_c, and the contact law's Maugis λ (:func:`cellshell.theory.maugis_lambda`
+    with Ê = E_cc/(2(1 − ν_cc²)), S2) at its range h (``lam``; the local law's
+    h = max(h0, h0_edge·ℓ), ℓ the mean edge length of the icosphere) and at h0 (``lam_h0``),
+    with ``MD`` = −P̄_min(λ) at h, the Maugis–Dugdale pull-off of solid spheres."""
+    import json
+
+    import pandas as pd
+
+    from cellshell import theory
+    from cellshell.contact.term import mean_edge_length
+    from cellshell.mesh.icosphere import icosphere
+
+    sweep_dir = Path(sweep_dir)
+    df, units = _sweep_rows(sweep_dir, "dpa", command, config, ("F_s",))
+    c = _from_config(df, "cell.R", "cell.E_c", "cell.t_c", "cell.nu_c", "cell.gamma", "contact.w",
+                     "contact.E_cc", "contact.nu_cc", "contact.h0", "contact.h0_edge", "mesh.vertices")
+    model = [json.loads(cj).get("contact", {}).get("model", "local") for cj in df["config_json"]]
+    F = df["F_s"].to_numpy(float) * _factor(units, "F_s", "nN", "nN")
+    R_hat = theory.R_hat(c["cell.R"], c["cell.R"])
+    w = c["contact.w"]
+    if not (w > 0).all():
+        raise SweepError(f"{sweep_dir}: contact.w = 0 at some point; F_s/(πR̂w) needs adhesion")
+    h = np.array([max(h0, e * mean_edge_length(icosphere(int(n), R))) if m == "local" else h0
+                  for h0, e, n, R, m in zip(c["contact.h0"], np.nan_to_num(c["contact.h0_edge"], nan=1.0),
+                                            c["mesh.vertices"], c["cell.R"], model)])
+    E_hat = theory.E_hat_cell(c["contact.E_cc"], c["contact.nu_cc"])
+    out = pd.DataFrame({
+        "R_hat": R_hat, "w": w, "F_s": F, "F_s_norm": theory.F_s_norm(F, R_hat, w),
+        "kappa": theory.kappa(c["cell.t_c"], c["cell.E_c"], R_hat, w), "gamma": c["cell.gamma"],
+        "E_c": c["cell.E_c"], "t_c": c["cell.t_c"], "nu_c": c["cell.nu_c"], "E_hat": E_hat, "h": h,
+        "h0": c["contact.h0"],
+        "lam": theory.maugis_lambda(R_hat, w, E_hat, h),
+        "lam_h0": theory.maugis_lambda(R_hat, w, E_hat, c["contact.h0"]),
+    })
+    lam = np.unique(out.lam.round(9))
+    md = dict(zip(lam, -theory.md_pulloff(lam)))
+    out["MD"] = [md[v] for v in out.lam.round(9)]
+    out.attrs.update(df.attrs)
+    return out
+
+
+def plot_dpa_kappa(sweep_dir: str | Path, out: str | Path | None = None) -> list[Path]:
+    """Fig. 3 from a ``dpa`` sweep (``sweep_dpa_fig3``: t_c varied): F̄_s = F_s/(πR̂w) against
+    κ = t_c·√(E_c/(R̂w)) (log axis), one line per γ, with BWdG 1, JKR 1.5, DMT 2, shell theory
+    (Eq. 1: F̄_s = (P*/π)(1 − ν_c²)^(1/3)·κ^(−2/3)) and the Maugis–Dugdale pull-off at the contact
+    law's λ; right panel: the MD pull-off −P̄_min(λ) between DMT (λ → 0) and JKR (λ → ∞) with the
+    points at their λ."""
+    from cellshell import theory
+
+    sweep_dir = Path(sweep_dir)
+    d = dpa_data(sweep_dir)
+    plt = _pyplot()
+    fig, (ax, axl) = plt.subplots(1, 2, figsize=(10, 4.2), gridspec_kw={"width_ratios": [1.7, 1]})
+    gammas = np.unique(d.gamma.round(12))
+    for j, g in enumerate(gammas):
+        r = d[np.isclose(d.gamma, g, rtol=1e-9, atol=1e-12)].sort_values("kappa")
+        ax.plot(r.kappa, r.F_s_norm, "o-", color=f"C{j % 10}", label=f"simulation, γ = {g:g} nN/µm")
+    k_lo, k_hi = d.kappa.min() / 1.5, d.kappa.max() * 1.5
+    ks = np.geomspace(k_lo, k_hi, 80)
+    r0 = d.iloc[0]
+    t_of_k = ks / np.sqrt(r0.E_c / (r0.R_hat * r0.w))
+    shell = theory.F_s_norm(theory.F_s_shell(r0.R_hat, r0.w, r0.E_c, t_of_k, r0.nu_c), r0.R_hat, r0.w)
+    ax.plot(ks, shell, "-", color="C7", lw=1, label="shell theory, Eq. 1")
+    for y, text, style, color in _LIMITS:
+        ax.axhline(y, color=color, ls=style, lw=1)
+        ax.annotate(text, (k_lo, y), xytext=(3, 2), textcoords="offset points", ha="left", fontsize=7,
+                    color=color)
+    lam = _one(d.lam)
+    if lam is not None:
+        ax.axhline(d.MD.iloc[0], color="C4", ls="-.", lw=1, label=f"Maugis–Dugdale, λ = {lam:.3g}")
+    else:
+        r = d.sort_values("kappa")
+        ax.plot(r.kappa, r.MD, "-.", color="C4", lw=1, label="Maugis–Dugdale at each point's λ")
+    ax.set_xscale("log")
+    ax.set_xlim(k_lo, k_hi)
+    ax.set_ylim(0.0, max(2.3, float(np.nanmax(d.F_s_norm)) * 1.15))
+    ax.set_xlabel("κ = t_c·√(E_c/(R̂w))")
+    ax.set_ylabel("F̄_s = F_s/(πR̂w)")
+    R_hat, E_c, w = _one(d.R_hat), _one(d.E_c), _one(d.w)
+    par = ", ".join(s for s in (f"R̂ = {R_hat:g} µm" if R_hat is not None else "",
+                                f"E_c = {E_c:g} kPa" if E_c is not None else "",
+                                f"w = {w:g} nN/µm" if w is not None else "") if s)
+    ax.set_title(f"Fig. 3: {par}" if par else "Fig. 3", fontsize=10)
+    ax.legend(fontsize=7, loc="upper right")
+    lams = np.geomspace(1e-2, 1e2, 60)
+    axl.plot(lams, -theory.md_pulloff(lams), "-", color="C4", label="Maugis–Dugdale pull-off")
+    for y, text, style, color in _LIMITS[1:]:
+        axl.axhline(y, color=color, ls=style, lw=1)
+        axl.annotate(text, (1e-2, y), xytext=(3, 2), textcoords="offset points", ha="left", fontsize=7,
+                     color=color)
+    axl.scatter(d.lam, d.F_s_norm, c="k", s=14, zorder=3, label="simulation at the law's λ (range h)")
+    for lam0 in np.unique(d.lam_h0.round(6)):
+        if not np.isclose(lam0, d.lam, rtol=1e-6).all():
+            axl.axvline(lam0, color="C3", ls=":", lw=1)
+    if not np.allclose(d.lam, d.lam_h0, rtol=1e-6):
+        axl.plot([], [], color="C3", ls=":", label=f"λ at h0 = {1e3 * float(d.h0.iloc[0]):g} nm")
+    axl.set_xscale("log")
+    axl.set_xlabel("Maugis λ = 2σ0(R̂/(πwK²))^(1/3), σ0 = w/h, K = 4Ê/3")
+    axl.set_ylabel("F̄_s")
+    axl.set_ylim(ax.get_ylim())
+    axl.legend(fontsize=7, loc="upper right")
+    fig.tight_layout()
+    _footnote(fig, d.attrs)
+    return _save(fig, Path(out) if out else sweep_dir / "plots" / "dpa_kappa")
+
+
+def plot_dpa_w(sweep_dir: str | Path, out: str | Path | None = None) -> list[Path]:
+    """Fig. 4a from a ``dpa`` sweep over ``contact.w`` (``sweep_dpa_w``): F_s (nN) against w
+    (nN/µm) with πR̂w (BWdG), 1.5πR̂w (JKR), 2πR̂w (DMT) and the Maugis–Dugdale pull-off at the
+    contact law's λ(w); right panel: F̄_s = F_s/(πR̂w) with the paper's reading (F̄_s ≈ 2 at small
+    w falling to ≈ 3/2; the experiment of Chu et al. averages ≈ 1.75)."""
+    sweep_dir = Path(sweep_dir)
+    d = dpa_data(sweep_dir, "dpa-w", "configs/sweep_dpa_w.yaml")
+    if len(np.unique(d.w.round(12))) < 2:
+        raise SweepError(f"{sweep_dir}: finished points at one w only ({d.w.iloc[0]:g} nN/µm); plot dpa-w "
+                         "reads a sweep over contact.w (configs/sweep_dpa_w.yaml)")
+    d = d.sort_values("w")
+    plt = _pyplot()
+    fig, (ax, axn) = plt.subplots(1, 2, figsize=(10, 4.2))
+    ws = np.linspace(0.0, d.w.max() * 1.08, 60)
+    R_hat = _one(d.R_hat)
+    lines = [(y, f"{text} {y:g}πR̂w" if y != 1.0 else f"{text} πR̂w", style, color)
+             for y, text, style, color in _LIMITS]
+    lines.append((CHU_MEAN_FS_NORM, "experiment (Chu et al.), mean F̄_s ≈ 1.75", "-", "C3"))
+    for y, text, style, color in lines:
+        if R_hat is not None:
+            ax.plot(ws, y * np.pi * R_hat * ws, ls=style, color=color, lw=1, label=text)
+        else:
+            ax.plot(d.w, y * np.pi * d.R_hat * d.w, ls=style, color=color, lw=1, label=text)
+        axn.axhline(y, ls=style, color=color, lw=1, label=text.replace("πR̂w", "").strip())
+    ax.plot(d.w, d.MD * np.pi * d.R_hat * d.w, "-.", color="C4", lw=1, label="Maugis–Dugdale at the law's λ(w)")
+    axn.plot(d.w, d.MD, "-.", color="C4", lw=1, label="Maugis–Dugdale at the law's λ(w)")
+    ax.plot(d.w, d.F_s, "o", color="C0", label="simulation")
+    axn.plot(d.w, d.F_s_norm, "o-", color="C0", label="simulation")
+    ax.set_xlim(0.0, ws[-1])
+    ax.set_ylim(0.0, None)
+    ax.set_xlabel("adhesion energy w (nN/µm)")
+    ax.set_ylabel("pull-off force F_s (nN)")
+    ax.set_title("Fig. 4a" + (f": R̂ = {R_hat:g} µm" if R_hat is not None else ""), fontsize=10)
+    ax.legend(fontsize=7, loc="upper left")
+    axn.set_xlabel("adhesion energy w (nN/µm)")
+    axn.set_ylabel("F̄_s = F_s/(πR̂w)")
+    axn.set_ylim(0.0, max(2.5, float(np.nanmax(d.F_s_norm)) * 1.1))
+    axn.set_title("paper: F̄_s ≈ 2 at small w, ≈ 3/2 at larger w", fontsize=9)
+    axn.legend(fontsize=7, loc="lower right")
+    fig.tight_layout()
+    _footnote(fig, d.attrs)
+    return _save(fig, Path(out) if out else sweep_dir / "plots" / "dpa_w")
+
+
+__all__ = ["plot_surface", "plot_ma", "plot_compress", "plot_spread", "plot_spread_K", "plot_spread_mesh",
+           "plot_interfacial", "plot_tweezers", "plot_dpa_kappa", "plot_dpa_w", "spread_K_data",
+           "spread_mesh_data", "interfacial_data", "tweezers_data", "dpa_data", "label"]

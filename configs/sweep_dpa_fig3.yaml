@@ -1,7 +1,7 @@
 # Fig. 3: normalised pull-off force F̄_s = F_s/(πR̂w) of Table S2 doublets against the
 # dimensionless thickness κ = t_c·sqrt(E_c/(R̂w)) (R̂ = 5 µm, w = 0.25 nN/µm: κ = 4.90·t_c/µm).
 #   cellshell sweep dpa configs/sweep_dpa_fig3.yaml --out results/dpa_fig3
-#   cellshell plot ma results/dpa_fig3 --field F_s_norm --level 1.5     # F̄_s against t_c, JKR line
+#   cellshell plot dpa-kappa results/dpa_fig3     # F̄_s against κ with the JKR, DMT and shell-theory lines
 # Measured (local contact law, 2562 vertices, γ = 0, 0.25 nN/s, adaptive step; 139 s for the four
 # points on 2 cores):
 #   t_c (µm)   κ      R_c0 (µm)   F̄_s    shell theory, Eq. 1

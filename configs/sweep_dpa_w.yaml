@@ -1,5 +1,6 @@
 # Fig. 4a: normalised pull-off force of S180 doublets (Table 1 / Table S3) against adhesion w.
 #   cellshell sweep dpa configs/sweep_dpa_w.yaml --out results/dpa_w
+#   cellshell plot dpa-w results/dpa_w            # F_s against w with the πR̂w, JKR and DMT lines
 # Measured (local contact law, 2562 vertices, 0.25 nN/s, adhesion steady at 1 %/s over 5 s,
 # adaptive step; the paper: ≈ 2 falling to ≈ 1.5); 210 s for the five points on 2 cores:
 #   w (nN/µm)   0.1    0.3    0.5    0.7    0.9

@@ -3,5 +3,7 @@
 #   cellshell sweep spread configs/sweep_spread_vesicle.yaml --out results/spread_vesicle
 experiment: spread
 base: spread_vesicle.yaml
+set:
+  solver.adaptive: true            # Δt from the error estimate (README, "Solvers")
 axes:
   spread.w: {values: [0.002035, 0.004069, 0.00651, 0.008138, 0.010173, 0.016276, 0.032552]}   # nN/µm

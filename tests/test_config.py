@@ -252,7 +252,8 @@ _CONFIGS = sorted((Path(__file__).resolve().parents[1] / "configs").glob("*.yaml
 
 
 # keys a quick variant may sample more coarsely than its full config
-SAMPLING_KEYS = [("compress", "forces"), ("compress", "rotations")]
+SAMPLING_KEYS = [("compress", "forces"), ("compress", "rotations"), ("tweezers", "forces"),
+                 ("tweezers", "rotations"), ("tweezers", "calibrate")]   # quick: the paper's w_cb, uncalibrated
 
 
 def _is_sweep_file(data: dict) -> bool:
@@ -261,7 +262,7 @@ def _is_sweep_file(data: dict) -> bool:
 
 def test_configs_folder_has_the_paper_set_ups(configs_dir):
     names = {p.stem for p in configs_dir.glob("*.yaml")}
-    for stem in ("relax", "ma", "dpa", "dpa_fig3", "adhere", "compress", "spread"):
+    for stem in ("relax", "ma", "dpa", "dpa_fig3", "adhere", "compress", "spread", "tweezers"):
         assert {stem, f"{stem}_quick"} <= names
 
 
@@ -295,3 +296,8 @@ def test_config_values_follow_the_tables(configs_dir):
     assert (fig3.solver.dt, fig3.cell.gamma) == (0.0005, 0.0)
     dpa = load_config(configs_dir / "dpa.yaml")
     assert canonical_dict(dpa)["contact"] == canonical_dict(Config())["contact"]
+    tw = load_config(configs_dir / "tweezers.yaml")       # Table S4
+    assert (tw.cell.R, tw.tweezers.L, tw.tweezers.R_b, tw.tweezers.w_c, tw.solver.dt) == (7.0, 10.0, 1.8, 0.8, 0.002)
+    assert (tw.tweezers.lambda_n_s, tw.tweezers.lambda_t_s, tw.tweezers.lambda_n_b, tw.tweezers.lambda_t_b) == \
+        (0.15, 0.15, 0.2, 0.2)
+    assert (tw.tweezers.w_cb, tw.tweezers.a_c, tw.tweezers.rotations) == (0.517, 1.59, 5)

@@ -1,5 +1,6 @@
 """Simulation terms for Maugis–Dugdale contact (S1–S6, S23–S25): between the cells of a system
-(:class:`CellCellContact`) and between the cells and a rigid plane (:class:`PlaneContact`).
+(:class:`CellCellContact`), between the cells and a rigid plane (:class:`PlaneContact`) and
+between the cells and a rigid bead (:class:`BeadContact`).
 
 Each step: curvature sphere per triangle, candidate face pairs from the Verlet-style detector
 (margin h0 + overlap, or h + 2·b_max for the local law; skin ``contact.skin``), the MD pair
@@ -274,4 +275,76 @@ class PlaneContact:
 
     def contact_area(self) -> float:
         """A_c of the cells on this plane (µm²)."""
+        return float(self.node_area.sum())
+
+
+def bead_law(contact, cell, w: float) -> tuple[dict, float]:
+    """Keyword arguments of :class:`cellshell.contact.Bead` (rigid) for the law of a ``contact``
+    section with cell–bead adhesion w (nN/µm), and its range h (µm): those of
+    :func:`plane_law`."""
+    kw, h = plane_law(contact, cell, w)
+    kw["w"] = kw.pop("w_background")
+    return kw, h
+
+
+class BeadContact:
+    """MD contact of ``cells`` with a rigid :class:`cellshell.contact.Bead` whose centre rides on
+    node ``bead.node`` of the global x (the optical-tweezers bead). The bead node takes minus the
+    force the bead exerts on the cells (Newton's third law, in the kernel), the held ``load``
+    (3,) nN and its own drag ``zeta`` nN·s/µm (Stokes: 6πη_l·R_b); the contact friction and
+    stiffness blocks couple each cell node to it (pair blocks, S25), so that its motion is as
+    implicit as the cells'.
+
+    After each step: ``force`` (3,) nN, the bead's force on the cells; ``node_area`` (N,) µm²."""
+
+    GUARD = CellCellContact.GUARD
+    PRE_MARGIN = PlaneContact.PRE_MARGIN
+
+    def __init__(self, cells, bead, E: float, nu: float, load=(0.0, 0.0, 0.0), zeta: float = 1.0):
+        self.cells, self.bead = cells, bead
+        self.faces = np.ascontiguousarray(np.concatenate([c.faces for c in cells]))
+        self.E, self.nu = float(E), float(nu)
+        self.load = np.asarray(load, float).copy()
+        self.zeta = float(zeta)
+        self.force = np.zeros(3)
+        self.node_area = np.zeros(0)
+        # the longest rest edge: a face's points lie within it of its nearest vertex
+        self.edge_max = max(float(np.linalg.norm(c.ref.vertices[c.ref.edges[:, 1]]
+                                                 - c.ref.vertices[c.ref.edges[:, 0]], axis=1).max())
+                            for c in cells)
+
+    def add(self, x, F, fb, t) -> None:
+        bd = self.bead
+        xb = x[bd.node]
+        # faces whose nearest vertex lies within reach of the bead surface: the law's range, twice
+        # the largest cap height of the nearby rounded triangles and a (stretched) edge length
+        d = np.sqrt(((x[self.faces] - xb) ** 2).sum(axis=2)).min(axis=1) - bd.R
+        reach = bd.h0 + 2.0 * self.edge_max
+        near = np.flatnonzero(d < reach + self.PRE_MARGIN)
+        kappa = triangle_curvature(x, self.faces, only=near)
+        b = cap_height_max(x, self.faces, kappa, bd.kappa_min)
+        if 2.0 * b + self.GUARD > self.PRE_MARGIN:
+            kappa = triangle_curvature(x, self.faces)
+            b = cap_height_max(x, self.faces, kappa, bd.kappa_min)
+            near = np.arange(len(self.faces))
+        near = near[d[near] < reach + 2.0 * b + self.GUARD]
+        Fc = np.zeros_like(F)
+        self.node_area = np.zeros(len(x))
+        normal = np.zeros((len(x), 3))
+        if len(near):
+            bd.add_contact(x, self.faces, kappa, self.E, self.nu, F=Fc, fric=fb,
+                           node_area=self.node_area, node_normal=normal, faces_subset=near)
+            if bd.mode == MODE_LOCAL:
+                nbar = normal.sum(axis=0)
+                if np.linalg.norm(nbar) > 0.0:
+                    nodes = np.unique(self.faces[near])
+                    remove_tangential_residual(Fc, -nbar / np.linalg.norm(nbar), nodes)
+                    Fc[bd.node] = -Fc[nodes].sum(axis=0)
+        self.force = Fc.sum(axis=0) - Fc[bd.node]
+        F += Fc
+        F[bd.node] += self.load
+        fb.diag[bd.node] += self.zeta * np.eye(3)
+
+    def contact_area(self) -> float:
+        """A_c of the cells on the bead (µm²)."""
         return float(self.node_area.sum())

@@ -21,6 +21,7 @@ REGISTRY: dict[str, str | Callable[..., ExperimentResult]] = {
     "dpa": "cellshell.experiments.dpa:run",
     "compress": "cellshell.experiments.compress:run",
     "spread": "cellshell.experiments.spread:run",
+    "tweezers": "cellshell.experiments.tweezers:run",
 }
 
 

@@ -51,6 +51,23 @@ def flatness(x, faces, node_area, R) -> float:
     return FLAT_CAP if k_min <= 1.0 / (FLAT_CAP * R) else min(1.0 / (k_min * R), FLAT_CAP)
 
 
+def spread_phase(cfg, cell, x, plane: Plane, steady_cfg, started, series=None,
+                 progress: str = "spread"):
+    """Spread ``cell`` from x on the rigid ``plane`` until its contact area is steady
+    (``steady_cfg``: min_time, steady_rate, window, max_time of a ``spread`` or ``tweezers``
+    section). Returns (PlaneContact term, ProtocolEnd, SteadyContact)."""
+    pc = PlaneContact([cell], plane, cfg.contact.E_cc, cfg.contact.nu_cc)
+    sim = Simulation.from_config([cell, pc], cfg.solver, wall_start=started)
+    steady = SteadyContact(lambda: (pc.contact_area(),), steady_cfg.min_time, steady_cfg.steady_rate,
+                           steady_cfg.window)
+    end = run_protocol(sim, State(x, np.zeros_like(x)), steady,
+                       max_time=min(steady_cfg.max_time, cfg.solver.max_time), vtk=series,
+                       vtk_every=cfg.output.vtk_every, faces=cell.ref.faces,
+                       point_data=lambda st: {"velocity": st.v, "contact_area": pc.node_area},
+                       progress=progress, describe=steady.describe, started=started)
+    return pc, end, steady
+
+
 def run(cfg, out: Path | None = None, vtk: bool = False) -> ExperimentResult:
     started = time.perf_counter()
     sp, R = cfg.spread, cfg.cell.R
@@ -58,18 +75,12 @@ def run(cfg, out: Path | None = None, vtk: bool = False) -> ExperimentResult:
     x = cell.rest_positions(cfg.mesh.rotation_seed)
     x = x - [0.0, 0.0, x[:, 2].min() - sp.gap]
     kw, h = plane_law(cfg.contact, cell, sp.w)
-    plane = PlaneContact([cell], Plane([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], **kw), cfg.contact.E_cc,
-                         cfg.contact.nu_cc)
-    sim = Simulation.from_config([cell, plane], cfg.solver, wall_start=started)
-    steady = SteadyContact(lambda: (plane.contact_area(),), sp.min_time, sp.steady_rate, sp.window)
     series = None
     if vtk and out is not None:
         from cellshell.io import VTKSeries
         series = VTKSeries(Path(out) / "vtk", "cell")
-    end = run_protocol(sim, State(x, np.zeros_like(x)), steady, max_time=min(sp.max_time, cfg.solver.max_time),
-                       vtk=series, vtk_every=cfg.output.vtk_every, faces=cell.ref.faces,
-                       point_data=lambda st: {"velocity": st.v, "contact_area": plane.node_area},
-                       progress="spread", describe=steady.describe, started=started)
+    plane, end, steady = spread_phase(cfg, cell, x, Plane([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], **kw), sp, started,
+                                      series)
     xf = end.state.x
     A = plane.contact_area()
     status, message = end.status, end.message

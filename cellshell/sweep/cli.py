@@ -291,6 +291,7 @@ def register(app: typer.Typer) -> None:
 
     plot_app = _plot_group(app)
     _register_set_up_plots(plot_app)
+    _register_figure_plots(plot_app)
 
     @plot_app.command("surface", short_help="Fig. 4b: the isosurface, grid points and DPA samples.")
     @_one_line
@@ -369,6 +370,99 @@ def _register_set_up_plots(plot_app: typer.Typer) -> None:
             _fail(str(exc))
         for p in paths:
             typer.echo(str(p))
+
+
+def _register_figure_plots(plot_app: typer.Typer) -> None:
+    """``plot spread-K | spread-mesh | interfacial | tweezers | dpa-kappa | dpa-w SWEEP_DIR``:
+    the paper's Figs. S7, S8, S9, 5b, 3 and 4a, each into DIR/plots/<stem>.png and .pdf."""
+
+    def draw(func: str, directory: Path, out: Path | None) -> None:
+        import cellshell.plots as plots
+
+        try:
+            paths = getattr(plots, func)(directory, out=out)
+        except _errors() as exc:
+            _fail(str(exc))
+        for p in paths:
+            typer.echo(str(p))
+
+    @plot_app.command("spread-K", short_help="Fig. S7: energy ratio and volume change against K (kPa).")
+    @_one_line
+    def plot_spread_K_cmd(
+        directory: Annotated[Path, typer.Argument(metavar="DIR", help="Sweep folder of "
+                                                  "configs/sweep_spread_K.yaml (spread over cell.K).")],
+        out: Annotated[Path | None, typer.Option("--out", "-o", metavar="STEM",
+                                                 help="Output path without suffix (default DIR/plots/spread_K).")] = None,
+    ) -> None:
+        """Fig. S7: the ratio of hydrostatic to adhesion energy, 1/2 K dV^2/V* / (w A_c), and the
+        volume change dV/V* against the bulk modulus K (kPa, log axis)."""
+        draw("plot_spread_K", directory, out)
+
+    @plot_app.command("spread-mesh", short_help="Fig. S8: R_c relative to the finest mesh against N_v.")
+    @_one_line
+    def plot_spread_mesh_cmd(
+        directory: Annotated[Path, typer.Argument(metavar="DIR", help="Sweep folder of "
+                                                  "configs/sweep_spread_mesh.yaml (spread over mesh.vertices).")],
+        out: Annotated[Path | None, typer.Option("--out", "-o", metavar="STEM",
+                                                 help="Output path without suffix (default DIR/plots/spread_mesh).")] = None,
+    ) -> None:
+        """Fig. S8: the contact radius R_c (um) relative to that of the finest finished mesh against
+        the vertex count N_v (log axis), with the line at 1 and a +-5 % band."""
+        draw("plot_spread_mesh", directory, out)
+
+    @plot_app.command("interfacial", short_help="Fig. S9 / Table S5: A_c/(4 pi R^2) against w_cc/gamma, the fit.")
+    @_one_line
+    def plot_interfacial_cmd(
+        directory: Annotated[Path, typer.Argument(metavar="DIR", help="Sweep folder of "
+                                                  "configs/sweep_adhere_gamma_cc.yaml (adhere over "
+                                                  "contact.w and contact.gamma_cc).")],
+        out: Annotated[Path | None, typer.Option("--out", "-o", metavar="STEM",
+                                                 help="Output path without suffix (default DIR/plots/interfacial).")] = None,
+    ) -> None:
+        """Fig. S9 / Table S5: A_c/(4 pi R^2) against w_cc/gamma, one line per gamma_cc/gamma (w_cc,
+        gamma_cc, gamma in nN/um, A_c in um^2; gamma and R from each point's config), the fitted plane
+        a0 + a1 gamma_cc/gamma + a2 w_cc/gamma dashed, its coefficients +- SE beside the paper's."""
+        draw("plot_interfacial", directory, out)
+
+    @plot_app.command("tweezers", short_help="Fig. 5b: E_app (Pa) and a_c (um) against R (um).")
+    @_one_line
+    def plot_tweezers_cmd(
+        directory: Annotated[Path, typer.Argument(metavar="DIR", help="Sweep folder of "
+                                                  "configs/sweep_tweezers_R.yaml (tweezers over cell.R).")],
+        out: Annotated[Path | None, typer.Option("--out", "-o", metavar="STEM",
+                                                 help="Output path without suffix (default DIR/plots/tweezers).")] = None,
+    ) -> None:
+        """Fig. 5b: the apparent modulus E_app = 3 F_app/(8 a_c x_c) (Eq. 3; Pa, error bars: SD over
+        mesh rotations) against the cell radius R (um) with the experiment's 600 +- 140 Pa and the
+        paper's 688 Pa at R = 7 um; second panel: the bead contact radius a_c (um), observed 1.59 um."""
+        draw("plot_tweezers", directory, out)
+
+    @plot_app.command("dpa-kappa", short_help="Fig. 3: F_s/(pi R^ w) against kappa with JKR, DMT, MD, shell.")
+    @_one_line
+    def plot_dpa_kappa_cmd(
+        directory: Annotated[Path, typer.Argument(metavar="DIR", help="Sweep folder of "
+                                                  "configs/sweep_dpa_fig3.yaml (dpa).")],
+        out: Annotated[Path | None, typer.Option("--out", "-o", metavar="STEM",
+                                                 help="Output path without suffix (default DIR/plots/dpa_kappa).")] = None,
+    ) -> None:
+        """Fig. 3: the normalised pull-off force F_s/(pi R^ w) (F_s nN; R^ = R/2 um and w nN/um from
+        each point's config) against kappa = t_c sqrt(E_c/(R^ w)), one line per gamma, with BWdG 1,
+        JKR 1.5, DMT 2, shell theory (Eq. 1) and the Maugis-Dugdale pull-off at the contact law's
+        lambda; second panel: the Maugis-Dugdale pull-off against lambda."""
+        draw("plot_dpa_kappa", directory, out)
+
+    @plot_app.command("dpa-w", short_help="Fig. 4a: F_s (nN) against w (nN/um) with JKR, DMT lines.")
+    @_one_line
+    def plot_dpa_w_cmd(
+        directory: Annotated[Path, typer.Argument(metavar="DIR", help="Sweep folder of "
+                                                  "configs/sweep_dpa_w.yaml (dpa over contact.w).")],
+        out: Annotated[Path | None, typer.Option("--out", "-o", metavar="STEM",
+                                                 help="Output path without suffix (default DIR/plots/dpa_w).")] = None,
+    ) -> None:
+        """Fig. 4a: the pull-off force F_s (nN) against the adhesion energy w (nN/um) with pi R^ w
+        (BWdG), 1.5 pi R^ w (JKR), 2 pi R^ w (DMT), the Maugis-Dugdale pull-off and the experiment's
+        mean F_s/(pi R^ w) = 1.75; second panel: F_s/(pi R^ w) against w."""
+        draw("plot_dpa_w", directory, out)
 
 
 def _plot_group(app: typer.Typer) -> typer.Typer:
