@@ -51,6 +51,22 @@ def test_plates_balance_the_held_force(shell):
     assert np.allclose(df.Fz_bottom, df.F, rtol=0.03)
 
 
+def test_quasistatic_holds_reach_the_same_equilibria(shell):
+    """``solver.method: quasistatic`` holds each force until every node force is below F_tol
+    instead of a speed: the same strains as the dynamic holds (v_tol = 2·10⁻⁴ µm/s) within 1 %,
+    and a pull that separates the cell still ends ``not_reached`` with its message."""
+    cfg, res = shell
+    qs = run_experiment("compress", load_config(None, SHELL + ["compress.forces=[0.0625, 0.125]",
+                                                               "solver.method=quasistatic"]))
+    assert qs.status.value == "ok", qs.summary()
+    a, b = res.tables["equilibria"], qs.tables["equilibria"]
+    assert b.steady.all()
+    assert np.allclose(b.strain, a.strain, rtol=0.01), (a.strain.tolist(), b.strain.tolist())
+    off = run_experiment("compress", load_config(None, SHELL + ["compress.forces=[-0.5]", "solver.method=quasistatic",
+                                                                "solver.equilibrium_time=5"]))
+    assert off.status.value == "not_reached" and "separated the cell from a plate" in off.message
+
+
 def test_reissner_stiffness_formula():
     """k = 4E t²/(R√(3(1 − ν²))) for κ = E t³/(12(1 − ν²)); the hinges' κ is √3/2 of k_b."""
     E, t, nu, R = 15.0, 1.0, 1 / 3, 6.0

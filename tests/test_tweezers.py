@@ -156,9 +156,14 @@ def test_spread_cell_covers_its_patch_and_the_bead_pulls_off_under_a_large_force
     assert len(rows) == 2 and not rows[-1][5]
 
 
-def test_quick_tweezers_run_meets_eq3_and_balances_its_forces():
+@pytest.fixture(scope="module")
+def quick():
     cfg = load_config(QUICK)
-    res = run_experiment("tweezers", cfg)
+    return cfg, run_experiment("tweezers", cfg)
+
+
+def test_quick_tweezers_run_meets_eq3_and_balances_its_forces(quick):
+    cfg, res = quick
     assert res.status == Status.ok, res.message
     pulls = res.tables["pulls"]
     assert pulls.steady.all() and len(pulls) == 1 + len(cfg.tweezers.forces)
@@ -187,3 +192,13 @@ def test_calibration_run_reaches_its_target_contact_radius():
     cal = res.tables["calibration"]
     assert cal.w_cb.iloc[0] == pytest.approx(0.517) and res.values["w_cb"] < 0.517
     assert res.values["w_cb"] == pytest.approx(cal.w_cb.iloc[-1])
+
+
+def test_quasistatic_pulls_reach_the_dynamic_equilibria(quick):
+    """Held to F_max < F_tol instead of a speed, the pulls give the same x_c and E_app (1 %)."""
+    cfg, res = quick
+    qs = run_experiment("tweezers", load_config(QUICK, ["solver.method=quasistatic"]))
+    assert qs.status == Status.ok, qs.message
+    assert qs.tables["pulls"].steady.all()
+    assert np.allclose(qs.tables["pulls"].x_c, res.tables["pulls"].x_c, rtol=0.01, atol=1e-4)
+    assert qs.values["E_app"] == pytest.approx(res.values["E_app"], rel=0.01)

@@ -12,7 +12,9 @@ Protocol: each force of ``compress.forces`` in turn, continued from the last equ
 until the plate and every node, less the cell's rigid-body motion, move slower than
 ``compress.v_tol`` (after ``compress.min_hold``),
 or for ``compress.hold_time`` at most (that force's row is then not steady and the run
-``not_reached``). A force that lifts the cell off a plate (no contact left and the plate beyond
+``not_reached``); with ``solver.method: quasistatic`` until every node force is below
+``solver.F_tol`` (:func:`cellshell.experiments.quasistatic.hold`; a hold that reaches
+``solver.equilibrium_time`` counts as held). A force that lifts the cell off a plate (no contact left and the plate beyond
 the law's range) ends the rotation as ``not_reached``. At each equilibrium: the plate distance
 Δz (µm), the strain ε = (2R − Δz)/(2R), and both plates' contact areas.
 
@@ -27,6 +29,7 @@ from __future__ import annotations
 
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -36,6 +39,7 @@ from cellshell.contact import Plane
 from cellshell.contact.term import PlaneContact, plane_law
 from cellshell.experiments.base import ExperimentResult, Status
 from cellshell.experiments.protocol import run_protocol
+from cellshell.experiments.quasistatic import LOST, for_equilibria, hold
 from cellshell.model import make_cell
 from cellshell.solver.integrate import Simulation, State
 
@@ -69,27 +73,40 @@ def compress_one(cfg, seed, started, series=None):
     cp, R = cfg.compress, cfg.cell.R
     state = State(x, np.zeros_like(x))
     rows, status, message = [], Status.ok, ""
+    s = cfg.solver
+    quasistatic = s.method == "quasistatic"
+    if quasistatic:
+        for_equilibria(sim, s.F_tol)
+
+    def separated(st: State) -> bool:
+        z = st.x[:cell.n, 2]
+        z_top, z_bot = st.x[cell.n, 2], bottom.plane.p0[2]
+        return (top.contact_area() == 0.0 and z_top - z.max() > 2 * h) or \
+            (bottom.contact_area() == 0.0 and z.min() - z_bot > 2 * h)
+
     for F in cp.forces:
         top.load = float(F)
         t_start = state.t
+        report = dict(progress=f"compress F = {F:g} nN", started=started,
+                      describe=lambda st: f"gap = {st.x[cell.n, 2] - bottom.plane.p0[2]:.4f} µm")
+        if quasistatic:                     # held to an equilibrium (F_max < F_tol) or the separation
+            outcome, end = hold(sim, state, separated, s.F_tol, s.equilibrium_time, **report)
+            steady = outcome != LOST and end.status in (Status.ok, Status.not_reached)
+            if outcome == LOST:
+                end = replace(end, status=Status.not_reached, message="")
+        else:
+            def stop(st: State, t_start=t_start):
+                if separated(st):
+                    return Status.not_reached
+                if st.t - t_start >= cp.min_hold and st.step % CHECK_EVERY == 0 \
+                        and deformation_speed(st.x, st.v, cell.n) < cp.v_tol:
+                    return Status.ok
+                return None
 
-        def stop(st: State, t_start=t_start):
-            z = st.x[:cell.n, 2]
-            z_top, z_bot = st.x[cell.n, 2], bottom.plane.p0[2]
-            if (top.contact_area() == 0.0 and z_top - z.max() > 2 * h) or \
-                    (bottom.contact_area() == 0.0 and z.min() - z_bot > 2 * h):
-                return Status.not_reached
-            if st.t - t_start >= cp.min_hold and st.step % CHECK_EVERY == 0 \
-                    and deformation_speed(st.x, st.v, cell.n) < cp.v_tol:
-                return Status.ok
-            return None
-
-        end = run_protocol(sim, state, stop, max_time=min(t_start + cp.hold_time, cfg.solver.max_time),
-                           progress=f"compress F = {F:g} nN", started=started,
-                           describe=lambda st: f"gap = {st.x[cell.n, 2] - bottom.plane.p0[2]:.4f} µm")
+            end = run_protocol(sim, state, stop, max_time=min(t_start + cp.hold_time, s.max_time), **report)
+            steady = end.status == Status.ok
         state = end.state
         gap = float(state.x[cell.n, 2] - bottom.plane.p0[2])
-        steady = end.status == Status.ok
         rows.append((float(F), gap, (2 * R - gap) / (2 * R), top.contact_area(), bottom.contact_area(),
                      float(top.force[2]), float(bottom.force[2]), steady, state.t))
         print(f"[compress] F = {F:g} nN: Δz = {gap:.4f} µm, ε = {rows[-1][2]:.4f}"

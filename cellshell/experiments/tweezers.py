@@ -22,7 +22,9 @@ or k):
    from its relaxed spread state).
 4. **Pulls.** Each force of ``tweezers.forces`` in turn (continued from the last equilibrium)
    pulls the bead along +x until every node and the bead move slower than ``v_tol`` (after
-   ``min_hold``, at most ``hold_time``). x_c is the bead's displacement along +x from its
+   ``min_hold``, at most ``hold_time``), or with ``solver.method: quasistatic`` until every node
+   force is below ``solver.F_tol`` (:func:`cellshell.experiments.quasistatic.hold`; a hold that
+   reaches ``solver.equilibrium_time`` counts as held). x_c is the bead's displacement along +x from its
    adhered position. The stiffness k = ΔF/Δx_c is the least-squares slope of F against x_c over
    the adhered state (F = 0) and the held forces, and E_app = 3k/(8·a_c) (Eq. 3, a_c of the
    adhered state).
@@ -40,7 +42,7 @@ from __future__ import annotations
 import math
 import sys
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -51,6 +53,7 @@ from cellshell.contact.term import BeadContact, PlaneContact, bead_law, plane_la
 from cellshell.experiments.adhere import SteadyContact
 from cellshell.experiments.base import ExperimentResult, Status
 from cellshell.experiments.protocol import run_protocol
+from cellshell.experiments.quasistatic import LOST, for_equilibria, hold
 from cellshell.experiments.spread import spread_phase
 from cellshell.model import make_cell
 from cellshell.solver.integrate import Simulation, State
@@ -252,23 +255,36 @@ def pull(cfg, ad: Adhered, started, k: int = 0, series=None):
 
     rows = [(0.0, 0.0, ad.a_c, float(ad.bead.force[0]), substrate_x(), True, state.t)]
     status, message, steps = Status.ok, "", 0
+    s = cfg.solver
+    quasistatic = s.method == "quasistatic"
+    if quasistatic:
+        for_equilibria(ad.sim, s.F_tol)
     for F in tw.forces:
         ad.bead.load = float(F) * PULL
         t_start, step0 = state.t, state.step
+        report = dict(progress=f"tweezers {k}: F = {F:g} nN", started=started,
+                      describe=lambda st: f"x_c = {(st.x[b] - x0) @ PULL * 1e3:.2f} nm")
 
-        def stop(st: State, t_start=t_start):
-            if ad.bead.contact_area() <= 0.0:
-                return Status.not_reached
-            if st.t - t_start >= tw.min_hold and st.step % CHECK_EVERY == 0 and max_speed(st.v) < tw.v_tol:
-                return Status.ok
-            return None
+        def off(st: State) -> bool:
+            return ad.bead.contact_area() <= 0.0
 
-        end = run_protocol(ad.sim, state, stop, max_time=min(t_start + tw.hold_time, cfg.solver.max_time),
-                           progress=f"tweezers {k}: F = {F:g} nN", started=started,
-                           describe=lambda st: f"x_c = {(st.x[b] - x0) @ PULL * 1e3:.2f} nm")
+        if quasistatic:                     # held to an equilibrium (F_max < F_tol) or the bead's loss
+            outcome, end = hold(ad.sim, state, off, s.F_tol, s.equilibrium_time, **report)
+            steady = outcome != LOST and end.status in (Status.ok, Status.not_reached)
+            if outcome == LOST:
+                end = replace(end, status=Status.not_reached)
+        else:
+            def stop(st: State, t_start=t_start):
+                if off(st):
+                    return Status.not_reached
+                if st.t - t_start >= tw.min_hold and st.step % CHECK_EVERY == 0 and max_speed(st.v) < tw.v_tol:
+                    return Status.ok
+                return None
+
+            end = run_protocol(ad.sim, state, stop, max_time=min(t_start + tw.hold_time, s.max_time), **report)
+            steady = end.status == Status.ok
         state = end.state
         steps += state.step - step0
-        steady = end.status == Status.ok
         a_c = contact_radius(ad.bead)
         rows.append((float(F), float((state.x[b] - x0) @ PULL), a_c, float(ad.bead.force[0]), substrate_x(),
                      steady, state.t))
