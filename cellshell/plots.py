@@ -19,9 +19,15 @@
   JKR, DMT, Maugis–Dugdale and shell (Eq. 1) references (``sweep_dpa_fig3``).
 - :func:`plot_dpa_w`: Fig. 4a — F_s and F̄_s against w with πR̂w, 1.5πR̂w, 2πR̂w and the
   Maugis–Dugdale pull-off (``sweep_dpa_w``).
+- :func:`plot_dpa_contact`: Fig. 6 — ψ = R_c/R and ψ' = R_c/R_a against F/(πR̂w) with the DMT,
+  JKR and BWdG guide lines, from one configuration-B run folder (``dpa_fig6``).
+- :func:`plot_dpa_S4`: Fig. S4 — R_c³ against F per γ with the equivalent JKR modulus (Eq. 5 at
+  F = 0), from a sweep of configuration-B runs (``sweep_dpa_figS4``; the per-point tables in
+  ``DIR/tables/<key>/contact_radius.parquet``).
 
-The ``*_data`` functions return the numbers each of the last six draws (one row per point or
-per swept value), read from the sweep folder's parts; γ, R, w, … come from each point's config.
+The ``*_data`` functions return the numbers each of the last eight draws (one row per point,
+per swept value or per held force), read from the sweep folder's parts (or the run folder);
+γ, R, w, … come from each point's config.
 """
 
 from __future__ import annotations
@@ -761,6 +767,300 @@ def plot_dpa_w(sweep_dir: str | Path, out: str | Path | None = None) -> list[Pat
     return _save(fig, Path(out) if out else sweep_dir / "plots" / "dpa_w")
 
 
+# --------------------------------------------------------------------------------------------
+# Figs. 6 and S4: DPA configuration B (contact radius under held pulling forces)
+# --------------------------------------------------------------------------------------------
+
+#: Fig. 6's guide lines (caption, top to bottom at F = 0): Ê_cell (Pa) of DMT and of JKR, γ (nN/µm)
+#: of BWdG
+FIG6_DMT_E_PA = (100.0, 200.0, 300.0, 400.0, 500.0)
+FIG6_JKR_E_PA = (400.0, 600.0, 800.0, 1000.0, 1200.0)
+FIG6_BWDG_GAMMA = (0.6, 0.8, 1.0, 1.2, 1.4)
+#: statuses of a held force whose row carries a measurement (diverged / timed-out holds do not)
+_HOLD_OK = ("ok", "not_reached")
+_CR_RUN = "configs/dpa_fig6.yaml"
+_CR_SWEEP = "configs/sweep_dpa_figS4.yaml"
+
+
+def _contact_rows(path: Path, where: str, hint: str):
+    """The ``contact_radius`` table at ``path`` in canonical units: F (nN), A_c (µm²), R_c, R_a (µm),
+    ``separated`` (bool), ``outcome``, ``status`` and ``valid`` (the hold's status is ok or
+    not_reached); :class:`SweepError` naming ``hint`` if a column is missing."""
+    import pandas as pd
+
+    from cellshell.io import read_parquet_units
+
+    t = pd.read_parquet(path)
+    units = read_parquet_units(path)
+    missing = [c for c in ("F", "R_c", "R_a") if c not in t.columns]
+    if missing:
+        raise SweepError(f"{where}: no column {', '.join(missing)} in {path.name}; {hint}")
+    out = pd.DataFrame({
+        "F": pd.to_numeric(t["F"], errors="coerce").to_numpy(float) * _factor(units, "F", "nN", "nN"),
+        "A_c": (pd.to_numeric(t["A_c"], errors="coerce").to_numpy(float) * _factor(units, "A_c", "um^2", "um^2")
+                if "A_c" in t.columns else np.full(len(t), np.nan)),
+        "R_c": pd.to_numeric(t["R_c"], errors="coerce").to_numpy(float) * _factor(units, "R_c", "um", "um"),
+        "R_a": pd.to_numeric(t["R_a"], errors="coerce").to_numpy(float) * _factor(units, "R_a", "um", "um"),
+    })
+    outcome = t["outcome"].astype(str).to_numpy() if "outcome" in t.columns else np.full(len(t), "")
+    sep = t["separated"].astype(bool).to_numpy() if "separated" in t.columns else outcome == "lost"
+    out["separated"] = sep | (outcome == "lost")
+    out["outcome"] = outcome
+    out["status"] = t["status"].astype(str).to_numpy() if "status" in t.columns else np.full(len(t), "ok")
+    out["valid"] = out["status"].isin(_HOLD_OK).to_numpy() & np.isfinite(out[["F", "R_c"]].to_numpy()).all(axis=1)
+    return out.sort_values("F", kind="stable").reset_index(drop=True)
+
+
+def dpa_contact_data(run_dir: str | Path):
+    """Fig. 6 numbers from the folder of one ``cellshell run dpa --mode contact-radius``
+    (``contact_radius.parquet`` and the run's ``config.yaml``), one row per held force, sorted by F:
+    F (nN), F_norm = F/(πR̂w) with R̂ = R/2 (two cells of radius R = cell.R) and w = contact.w,
+    A_c (µm²), R_c, R_a (µm), psi = ψ = R_c/R, psi_prime = ψ' = R_c/R_a, separated, outcome, status,
+    valid (status ok or not_reached; others are left out of the figure).
+
+    ψ is taken relative to the cell radius R, not R̂: the paper compares it with ψ' assuming
+    R_a ≈ R, and its observation 3 (dF/dψ = −32Ê_cell·R̂²ψ² from Eq. 4) holds for ψ = R_c/R.
+    ``attrs``: R, R_hat, w, gamma, E_c, t_c, vertices, R_c0 (µm, summary.json; NaN if absent),
+    total, left_out."""
+    import json
+
+    from cellshell import theory
+    from cellshell.config import load_config
+
+    run_dir = Path(run_dir)
+    hint = f"plot dpa-contact reads the folder of one 'cellshell run dpa --mode contact-radius' ({_CR_RUN})"
+    if not run_dir.is_dir():
+        raise SweepError(f"{run_dir}: no such folder; {hint}")
+    if (run_dir / "parts").is_dir():
+        raise SweepError(f"{run_dir}: a sweep folder; {hint} (plot dpa-S4 reads a sweep of them)")
+    path = run_dir / "contact_radius.parquet"
+    if not path.is_file():
+        kind = " (a pull-off run: dpa.mode = pulloff)" if (run_dir / "history.parquet").is_file() else ""
+        raise SweepError(f"{path} not found{kind}; {hint}")
+    cfg_path = run_dir / "config.yaml"
+    if not cfg_path.is_file():
+        raise SweepError(f"{cfg_path} not found (R and w are read from the run's config); {hint}")
+    cfg = load_config(cfg_path)
+    R, w = float(cfg.cell.R), float(cfg.contact.w)
+    if not w > 0:
+        raise SweepError(f"{run_dir}: contact.w = {w:g} in config.yaml; F/(πR̂w) needs adhesion")
+    R_hat = float(theory.R_hat(R, R))
+    d = _contact_rows(path, str(run_dir), hint)
+    if not d.valid.any():
+        raise SweepError(f"{path}: no held force ended ok (statuses {', '.join(sorted(set(d.status)))}); {hint}")
+    d.insert(1, "F_norm", d.F / (np.pi * R_hat * w))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        d["psi"] = d.R_c / R
+        d["psi_prime"] = d.R_c / d.R_a
+    R_c0 = float("nan")
+    if (run_dir / "summary.json").is_file():
+        v = json.loads((run_dir / "summary.json").read_text(encoding="utf-8")).get("R_c0")
+        R_c0 = float(v) if isinstance(v, (int, float)) else float("nan")
+    d.attrs.update(R=R, R_hat=R_hat, w=w, gamma=float(cfg.cell.gamma), E_c=float(cfg.cell.E_c),
+                   t_c=float(cfg.cell.t_c), vertices=int(cfg.mesh.vertices), R_c0=R_c0,
+                   total=len(d), left_out=int((~d.valid).sum()))
+    return d
+
+
+def fig6_guides(R_hat: float, w: float, F_lo: float = -0.5, n: int = 200):
+    """Fig. 6's guide lines as a list of (panel, parameter, x, y, stable): panel ``dmt``, ``jkr``
+    (parameter Ê_cell in Pa, y = ψ = R_c/R with R = 2R̂, i.e. R_a ≈ R) or ``bwdg`` (parameter γ
+    in nN/µm, y = ψ' with R_a = R), x = F/(πR̂w) from ``F_lo`` up the curve; ``stable`` False for
+    the branches that are unstable under force control (dashed: JKR below its pull-off contact,
+    BWdG below ψ'* = √(w/(4γ − w)))."""
+    from cellshell import theory
+
+    scale = np.pi * R_hat * w
+    R = 2.0 * R_hat
+    out = []
+    for E_pa in FIG6_DMT_E_PA:
+        E = E_pa / 1e3
+        a = np.linspace(0.0, float(theory.R_c_dmt(F_lo * scale, R_hat, E, w)), n)
+        out.append(("dmt", E_pa, theory.F_dmt(a, R_hat, E, w) / scale, a / R, True))
+    for E_pa in FIG6_JKR_E_PA:
+        E = E_pa / 1e3
+        a_star = float(theory.R_c_jkr_pulloff(R_hat, E, w))
+        a_hi = float(theory.R_c_jkr(F_lo * scale, R_hat, E, w))
+        for a, stable in ((np.linspace(a_star, a_hi, n), True), (np.linspace(0.0, a_star, n), False)):
+            out.append(("jkr", E_pa, theory.F_jkr(a, R_hat, E, w) / scale, a / R, stable))
+    for g in FIG6_BWDG_GAMMA:
+        p_star = float(theory.psi_prime_bwdg_pulloff(w, g))
+        p_hi = float(theory.psi_prime_bwdg(F_lo * scale, R, w, g))
+        if not (np.isfinite(p_star) and np.isfinite(p_hi)):
+            continue                                   # w ≥ 2γ: no pull-off inside ψ' < 1
+        for p, stable in ((np.linspace(p_star, p_hi, n), True), (np.linspace(0.0, p_star, n), False)):
+            out.append(("bwdg", g, theory.F_bwdg(p, R, w, g) / scale, p, stable))
+    return out
+
+
+def plot_dpa_contact(run_dir: str | Path, out: str | Path | None = None) -> list[Path]:
+    """Fig. 6 from a configuration-B run folder: ψ = R_c/R (filled) and ψ' = R_c/R_a (open)
+    against F/(πR̂w), in three panels with the guide lines of (a) DMT, Eq. 4, Ê_cell ∈ {100 … 500}
+    Pa, (b) JKR, Eq. 5, Ê_cell ∈ {400 … 1200} Pa (R_a ≈ R for both) and (c) BWdG, Eq. 6,
+    γ ∈ {0.6 … 1.4} nN/µm (R_a = R); dashed: unstable under force control. Forces that separated
+    the doublet are crosses on ψ = 0; an ``undecided`` hold (quasi-static, no equilibrium within
+    ``solver.equilibrium_time``) counts as held, as in the run, and is ringed."""
+    run_dir = Path(run_dir)
+    d = dpa_contact_data(run_dir)
+    a = d.attrs
+    v = d[d.valid]
+    held, lost = v[~v.separated], v[v.separated]
+    open_ = held[held.outcome == "undecided"]
+    x_lo = min(-0.5, float(v.F_norm.min()) - 0.1)
+    x_hi = max(2.2, float(v.F_norm.max()) + 0.1)
+    guides = fig6_guides(a["R_hat"], a["w"], F_lo=x_lo)
+    plt = _pyplot()
+    fig, axes = plt.subplots(1, 3, figsize=(13.5, 4.4), sharey=True)
+    panels = {"dmt": (axes[0], "(a) DMT, Eq. 4 (R_a ≈ R)", "Ê_cell = {:g} Pa", FIG6_DMT_E_PA, 2.0),
+              "jkr": (axes[1], "(b) JKR, Eq. 5 (R_a ≈ R)", "Ê_cell = {:g} Pa", FIG6_JKR_E_PA, 1.5),
+              "bwdg": (axes[2], "(c) BWdG, Eq. 6 (R_a = R)", "γ = {:g} nN/µm", FIG6_BWDG_GAMMA, 1.0)}
+    cmap = plt.get_cmap("viridis")
+    for panel, par, x, y, stable in guides:
+        ax, _, fmt, values, _ = panels[panel]
+        col = cmap(values.index(par) / max(len(values) - 1, 1) * 0.85)
+        ax.plot(x, y, "-" if stable else "--", color=col, lw=1.1, label=fmt.format(par) if stable else None)
+    y_hi = max(1.2, float(np.nanmax(np.r_[held.psi, held.psi_prime, 0.0])) * 1.1)
+    for panel, (ax, title, _, _, F_s) in panels.items():
+        ax.axvline(F_s, color="0.7", ls=":", lw=0.9)
+        ax.axhline(0.0, color="0.6", lw=0.6)
+        ax.legend(fontsize=6.5, loc="upper right")          # the guide lines only
+        sim = [ax.plot(held.F_norm, held.psi, "o-", color="k", ms=5, label="ψ = R_c/R (simulation)")[0],
+               ax.plot(held.F_norm, held.psi_prime, "s--", color="C3", ms=5, mfc="none",
+                       label="ψ' = R_c/R_a (simulation)")[0]]
+        if len(lost):
+            sim.append(ax.plot(lost.F_norm, np.zeros(len(lost)), "x", color="C3", ms=8, mew=2,
+                               label="separated (contact lost)")[0])
+        if len(open_):
+            sim.append(ax.plot(open_.F_norm, open_.psi, "o", ms=11, mfc="none", mec="0.55",
+                               label="undecided: no equilibrium within solver.equilibrium_time, "
+                                     "counted as held")[0])
+        ax.set_xlim(x_lo, x_hi)
+        ax.set_ylim(0.0 if not len(lost) else -0.05, y_hi)
+        ax.set_xlabel("F/(πR̂w)")
+        ax.set_title(title, fontsize=10)
+    axes[0].set_ylabel("ψ = R_c/R,  ψ' = R_c/R_a")
+    fig.suptitle(f"Fig. 6: R = {a['R']:g} µm (R̂ = {a['R_hat']:g} µm), w = {a['w']:g} nN/µm, "
+                 f"γ = {a['gamma']:g} nN/µm, E_c = {a['E_c']:g} kPa, t_c = {a['t_c']:g} µm, "
+                 f"{a['vertices']} vertices; πR̂w = {np.pi * a['R_hat'] * a['w']:.3g} nN", fontsize=10)
+    fig.tight_layout(rect=(0.0, 0.07, 1.0, 1.0))
+    fig.legend(handles=sim, loc="lower center", ncol=len(sim), fontsize=8, frameon=False)
+    if a.get("left_out"):
+        fig.text(0.01, -0.03, f"{a['left_out']} of {a['total']} held forces left out (hold diverged or "
+                 "timed out)", fontsize=7, color="C3", ha="left", va="top")
+    return _save(fig, Path(out) if out else run_dir / "plots" / "dpa_contact")
+
+
+def dpa_S4_data(sweep_dir: str | Path):
+    """Fig. S4 numbers from a sweep of configuration-B runs (``configs/sweep_dpa_figS4.yaml``):
+    (curves, moduli). ``curves``: one row per point and held force, from the point's
+    ``DIR/tables/<key>/contact_radius.parquet``: key, gamma (nN/µm, from the point's config), F
+    (nN), R_c (µm), R_c3 = R_c³ (µm³), separated, outcome, valid. ``moduli``: one row per point,
+    sorted by γ: key, gamma, R_hat = R/2 (µm), w (nN/µm), R_c_F0 (µm; the held F = 0 row, else
+    the point's R_c0) and E_hat_jkr (Pa), the combined JKR modulus with that contact at F = 0
+    (Eq. 5, :func:`cellshell.theory.E_hat_jkr_rest`). Points without a table are left out
+    (``attrs``: total, left_out)."""
+    import json
+
+    import pandas as pd
+
+    from cellshell import theory
+
+    sweep_dir = Path(sweep_dir)
+    hint = f"plot dpa-S4 reads a 'dpa' sweep of contact-radius runs ({_CR_SWEEP})"
+    if not (sweep_dir / "parts").is_dir() and (sweep_dir / "contact_radius.parquet").is_file():
+        raise SweepError(f"{sweep_dir}: the folder of one run; {hint} (plot dpa-contact reads one run)")
+    df, units = _sweep_rows(sweep_dir, "dpa", "dpa-S4", _CR_SWEEP, ())
+    modes = {json.loads(cj).get("dpa", {}).get("mode", "pulloff") for cj in df["config_json"]}
+    if modes != {"contact-radius"}:
+        raise SweepError(f"{sweep_dir}: a sweep of dpa.mode = {', '.join(sorted(modes))}; {hint}")
+    c = _from_config(df, "cell.gamma", "cell.R", "contact.w")
+    R_c0 = (pd.to_numeric(df["R_c0"], errors="coerce").to_numpy(float) * _factor(units, "R_c0", "um", "um")
+            if "R_c0" in df.columns else np.full(len(df), np.nan))
+    curves, moduli = [], []
+    for i, key in enumerate(df["key"]):
+        path = sweep_dir / "tables" / str(key) / "contact_radius.parquet"
+        if not path.is_file():
+            continue
+        t = _contact_rows(path, str(sweep_dir), hint)
+        g, R, w = float(c["cell.gamma"][i]), float(c["cell.R"][i]), float(c["contact.w"][i])
+        t.insert(0, "gamma", g)
+        t.insert(0, "key", str(key))
+        t["R_c3"] = t.R_c**3
+        curves.append(t)
+        free = t[t.valid & ~t.separated & np.isclose(t.F, 0.0, rtol=0.0, atol=1e-12)]
+        rc = float(free.R_c.iloc[0]) if len(free) else float(R_c0[i])
+        R_hat = float(theory.R_hat(R, R))
+        moduli.append((str(key), g, R_hat, w, rc, 1e3 * float(theory.E_hat_jkr_rest(rc, R_hat, w))))
+    if not curves:
+        raise SweepError(f"{sweep_dir}: no finished point has its table tables/<key>/contact_radius.parquet; {hint}")
+    curves = pd.concat(curves, ignore_index=True)
+    if not curves.valid.any():
+        raise SweepError(f"{sweep_dir}: no held force ended ok in the points' contact_radius tables; {hint}")
+    moduli = pd.DataFrame(moduli, columns=["key", "gamma", "R_hat", "w", "R_c_F0", "E_hat_jkr"])
+    moduli = moduli.sort_values("gamma", kind="stable").reset_index(drop=True)
+    total = df.attrs.get("total", len(df))
+    for t in (curves, moduli):
+        t.attrs.update(total=total, left_out=total - len(moduli))
+    return curves, moduli
+
+
+def _modulus_ticks(k: float, lo: float, hi: float, min_gap: float = 1.0 / 12.0) -> list[float]:
+    """Round moduli Ê (Pa; 1, 2, 3, 4, 5, 6, 8 × 10ⁿ) for an axis at R_c³ = k/Ê (k in Pa·µm³) over
+    (lo, hi]: from the top down, each at least ``min_gap``·(hi − lo) below the last kept one, none
+    in the bottom half gap (where Ê → ∞ crowds the ticks)."""
+    cand = sorted(m * 10.0**e for e in range(0, 8) for m in (1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0))
+    ticks, last = [], np.inf
+    for E in cand:                       # ascending Ê: descending R_c³
+        y = k / E
+        if lo + 0.5 * min_gap * (hi - lo) < y <= hi and last - y >= min_gap * (hi - lo):
+            ticks.append(E)
+            last = y
+    return ticks
+
+
+def plot_dpa_S4(sweep_dir: str | Path, out: str | Path | None = None) -> list[Path]:
+    """Fig. S4 from a sweep of configuration-B runs over ``cell.gamma``: R_c³ (µm³) against the
+    held pulling force F (nN), one line per γ (crosses at 0: forces that separated the doublet);
+    right axis: the combined JKR modulus Ê = 9πwR̂²/(2R_c³) that gives a contact R_c at F = 0
+    (Eq. 5), drawn when all points share R̂ and w."""
+    sweep_dir = Path(sweep_dir)
+    curves, moduli = dpa_S4_data(sweep_dir)
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(6.6, 4.6))
+    cmap = plt.get_cmap("plasma")
+    n = len(moduli)
+    for j, m in moduli.iterrows():
+        col = cmap(0.85 * j / max(n - 1, 1))
+        t = curves[(curves.key == m.key) & curves.valid]
+        h, s = t[~t.separated], t[t.separated]
+        E = f" (Ê_JKR = {m.E_hat_jkr:.0f} Pa)" if np.isfinite(m.E_hat_jkr) else ""
+        ax.plot(h.F, h.R_c3, "o-", color=col, ms=5, label=f"γ = {m.gamma:g} nN/µm{E}")
+        if len(s):
+            ax.plot(s.F, np.zeros(len(s)), "x", color=col, ms=8, mew=2)
+    if curves.separated.any():
+        ax.plot([], [], "x", color="0.3", ms=8, mew=2, label="separated")
+    ax.set_xlabel("pulling force F (nN)")
+    ax.set_ylabel("R_c³ (µm³)")
+    ax.set_ylim(-0.02 * max(float(np.nanmax(curves.R_c3[curves.valid])), 1.0), None)
+    R_hat, w = _one(moduli.R_hat), _one(moduli.w)
+    lo, hi = ax.get_ylim()
+    if R_hat is not None and w is not None:
+        k = 1e3 * 4.5 * np.pi * w * R_hat**2          # Pa·µm³: Ê = k/R_c³
+        ax2 = ax.twinx()
+        ax2.set_ylim(lo, hi)
+        ticks = _modulus_ticks(k, max(lo, 0.0), hi)
+        ax2.set_yticks([k / E for E in ticks])
+        ax2.set_yticklabels([f"{E:g}" for E in ticks])
+        ax2.set_ylabel("equivalent JKR Ê at F = 0 (Pa), Eq. 5")
+        ax.set_title(f"Fig. S4: R̂ = {R_hat:g} µm, w = {w:g} nN/µm", fontsize=10)
+    else:
+        ax.set_title("Fig. S4 (R̂ or w differ between points: no modulus axis)", fontsize=10)
+    ax.legend(fontsize=7, loc="upper right")
+    _footnote(fig, curves.attrs)
+    return _save(fig, Path(out) if out else sweep_dir / "plots" / "dpa_S4")
+
+
 __all__ = ["plot_surface", "plot_ma", "plot_compress", "plot_spread", "plot_spread_K", "plot_spread_mesh",
-           "plot_interfacial", "plot_tweezers", "plot_dpa_kappa", "plot_dpa_w", "spread_K_data",
-           "spread_mesh_data", "interfacial_data", "tweezers_data", "dpa_data", "label"]
+           "plot_interfacial", "plot_tweezers", "plot_dpa_kappa", "plot_dpa_w", "plot_dpa_contact",
+           "plot_dpa_S4", "spread_K_data", "spread_mesh_data", "interfacial_data", "tweezers_data", "dpa_data",
+           "dpa_contact_data", "dpa_S4_data", "fig6_guides", "label"]

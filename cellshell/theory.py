@@ -29,6 +29,7 @@ __all__ = [
     "F_s_bwdg", "F_s_jkr", "F_s_dmt", "F_s_shell", "F_s_norm", "kappa",
     "R_c_dmt", "R_c_jkr", "hinge_bending_modulus", "reissner_stiffness", "F_bwdg", "psi_prime_bwdg", "psi_prime_bwdg_rest",
     "psi_prime_bwdg_pulloff", "F_s_bwdg_apex",
+    "F_dmt", "F_jkr", "R_c_jkr_unstable", "R_c_jkr_pulloff", "E_hat_jkr_rest",
     "P_c_laplace", "R_c_liquid_drop", "P_c_liquid_drop", "R_c_truncated_spheres", "dugdale_line_tension",
     "tabor_mu", "z0_from_h0", "maugis_lambda", "md_scales",
     "md_curve", "md_pulloff", "md_contact", "md_force", "md_pulloff_force",
@@ -250,6 +251,77 @@ def psi_prime_bwdg(F, R_a, w, gamma):
     [nN/µm]; broadcasts.
     """
     return np.vectorize(_psi_prime_bwdg_scalar, otypes=[float])(F, R_a, w, gamma)
+
+
+def F_dmt(R_c, R_hat, E_hat, w):
+    """Eq. 4 solved for the force: DMT pulling force at contact radius R_c [nN],
+
+    F = 2πR̂w − 4Ê·R_c³/(3R̂).
+
+    ``R_c`` contact radius [µm] (≥ 0), ``R_hat`` [µm], ``E_hat`` combined modulus Ê_cell [kPa =
+    nN/µm²], ``w`` [nN/µm]; F tensile positive. One branch: F falls monotonically from the DMT
+    pull-off 2πR̂w at R_c = 0, so under force control every contact is stable (no dashed part).
+    """
+    R_c = np.asarray(R_c, dtype=float)
+    R_hat = np.asarray(R_hat, dtype=float)
+    return 2.0 * np.pi * R_hat * np.asarray(w, dtype=float) - 4.0 * np.asarray(E_hat, dtype=float) * R_c**3 / (
+        3.0 * R_hat)
+
+
+def F_jkr(R_c, R_hat, E_hat, w):
+    """Eq. 5 solved for the force: JKR pulling force at contact radius R_c, both branches [nN],
+
+    F = sqrt(8πwÊ·R_c³) − 4Ê·R_c³/(3R̂)
+
+    (the Griffith balance (P_H − P)²/(8πÊR_c³) = w with the Hertz load P_H = 4ÊR_c³/(3R̂) and
+    P = −F). ``R_c`` [µm] (≥ 0), ``R_hat`` [µm], ``E_hat`` Ê_cell [kPa], ``w`` [nN/µm]; F tensile
+    positive. F = 0 at R_c = 0 and at the free contact R_c³ = 9πwR̂²/(2Ê); maximum 1.5πR̂w (the
+    JKR pull-off) at :func:`R_c_jkr_pulloff`. Under force control R_c above that is stable (the
+    '+' root, :func:`R_c_jkr`), below it unstable (:func:`R_c_jkr_unstable`).
+    """
+    R_c = np.asarray(R_c, dtype=float)
+    E_hat = np.asarray(E_hat, dtype=float)
+    a3 = R_c**3
+    return np.sqrt(8.0 * np.pi * np.asarray(w, dtype=float) * E_hat * a3) - 4.0 * E_hat * a3 / (
+        3.0 * np.asarray(R_hat, dtype=float))
+
+
+def R_c_jkr_pulloff(R_hat, E_hat, w):
+    """Contact radius at the JKR pull-off under force control [µm]: R_c³ = 9πwR̂²/(8Ê)
+    (= (3R̂/(4Ê))·1.5πR̂w, Eq. 5 at F = 1.5πR̂w). ``R_hat`` [µm], ``E_hat`` [kPa], ``w`` [nN/µm]."""
+    return np.cbrt(9.0 * np.pi * np.asarray(w, dtype=float) * np.asarray(R_hat, dtype=float) ** 2 / (
+        8.0 * np.asarray(E_hat, dtype=float)))
+
+
+def R_c_jkr_unstable(F, R_hat, E_hat, w):
+    """JKR contact radius on the unstable ('−') branch of Eq. 5 [µm]:
+
+    R_c³ = (3R̂/(4Ê))·(3πR̂w − sqrt(−6πR̂wF + (3πR̂w)²) − F).
+
+    ``F`` pulling force [nN] (tensile positive), ``R_hat`` [µm], ``E_hat`` Ê_cell [kPa], ``w``
+    [nN/µm]. Defined for 0 ≤ F ≤ 1.5πR̂w: it runs from R_c = 0 at F = 0 up to the stable branch
+    (:func:`R_c_jkr`) at the pull-off; NaN outside. Drawn dashed in Fig. 6b.
+    """
+    F = np.asarray(F, dtype=float)
+    R_hat = np.asarray(R_hat, dtype=float)
+    w = np.asarray(w, dtype=float)
+    s = 3.0 * np.pi * R_hat * w
+    disc = s * s - 2.0 * s * F
+    root = np.sqrt(np.where(disc >= 0.0, disc, 0.0))
+    arg = 3.0 * R_hat / (4.0 * np.asarray(E_hat, dtype=float)) * (s - root - F)
+    ok = (disc >= 0.0) & (F >= 0.0)
+    return np.where(ok, np.cbrt(np.where(ok, np.maximum(arg, 0.0), 0.0)), np.nan)
+
+
+def E_hat_jkr_rest(R_c0, R_hat, w):
+    """Combined modulus Ê [kPa] of the JKR spheres whose free contact (F = 0) has radius R_c0:
+    Eq. 5 at F = 0, R_c0³ = (3R̂/(4Ê))·6πR̂w, so Ê = 9πwR̂²/(2R_c0³) (Fig. S4's modulus axis).
+
+    ``R_c0`` [µm], ``R_hat`` [µm], ``w`` [nN/µm]; kPa = nN/µm² (× 1000 for Pa).
+    """
+    R_c0 = np.asarray(R_c0, dtype=float)
+    with np.errstate(divide="ignore"):
+        return 4.5 * np.pi * np.asarray(w, dtype=float) * np.asarray(R_hat, dtype=float) ** 2 / R_c0**3
 
 
 # --------------------------------------------------------------------------------------------

@@ -253,7 +253,8 @@ _CONFIGS = sorted((Path(__file__).resolve().parents[1] / "configs").glob("*.yaml
 
 # keys a quick variant may sample more coarsely than its full config
 SAMPLING_KEYS = [("compress", "forces"), ("compress", "rotations"), ("tweezers", "forces"),
-                 ("tweezers", "rotations"), ("tweezers", "calibrate")]   # quick: the paper's w_cb, uncalibrated
+                 ("tweezers", "rotations"), ("tweezers", "calibrate"),    # quick: the paper's w_cb, uncalibrated
+                 ("dpa", "forces")]
 
 
 def _is_sweep_file(data: dict) -> bool:

@@ -1,4 +1,4 @@
-"""Sweep commands of the ``cellshell`` CLI: sweep, collect, isosurface, dpa, plot surface|ma.
+"""Sweep commands of the ``cellshell`` CLI: sweep, collect, isosurface, dpa, and the ``plot`` figures.
 
 ``register(app)`` adds them to the main typer app (called from :mod:`cellshell.cli`). Bad input
 (config, units, level outside the data, missing files) prints one ``error: ...`` line on stderr
@@ -373,8 +373,9 @@ def _register_set_up_plots(plot_app: typer.Typer) -> None:
 
 
 def _register_figure_plots(plot_app: typer.Typer) -> None:
-    """``plot spread-K | spread-mesh | interfacial | tweezers | dpa-kappa | dpa-w SWEEP_DIR``:
-    the paper's Figs. S7, S8, S9, 5b, 3 and 4a, each into DIR/plots/<stem>.png and .pdf."""
+    """``plot spread-K | spread-mesh | interfacial | tweezers | dpa-kappa | dpa-w | dpa-S4 SWEEP_DIR``
+    and ``plot dpa-contact RUN_DIR``: the paper's Figs. S7, S8, S9, 5b, 3, 4a, S4 and 6, each into
+    DIR/plots/<stem>.png and .pdf."""
 
     def draw(func: str, directory: Path, out: Path | None) -> None:
         import cellshell.plots as plots
@@ -463,6 +464,35 @@ def _register_figure_plots(plot_app: typer.Typer) -> None:
         (BWdG), 1.5 pi R^ w (JKR), 2 pi R^ w (DMT), the Maugis-Dugdale pull-off and the experiment's
         mean F_s/(pi R^ w) = 1.75; second panel: F_s/(pi R^ w) against w."""
         draw("plot_dpa_w", directory, out)
+
+    @plot_app.command("dpa-contact", short_help="Fig. 6: psi, psi' against F/(pi R^ w); DMT, JKR, BWdG lines.")
+    @_one_line
+    def plot_dpa_contact_cmd(
+        directory: Annotated[Path, typer.Argument(metavar="DIR", help="Folder of one 'cellshell run dpa "
+                                                  "--mode contact-radius' (configs/dpa_fig6.yaml).")],
+        out: Annotated[Path | None, typer.Option("--out", "-o", metavar="STEM",
+                                                 help="Output path without suffix (default DIR/plots/dpa_contact).")] = None,
+    ) -> None:
+        """Fig. 6: the relative contact radii psi = R_c/R and psi' = R_c/R_a (R_c, R_a in um from
+        DIR/contact_radius.parquet) against F/(pi R^ w) (F nN; R = cell.R, R^ = R/2 um and w nN/um
+        from DIR/config.yaml), in three panels with the paper's guide lines: DMT (Eq. 4) and JKR
+        (Eq. 5) for E^_cell in {100..500} and {400..1200} Pa (R_a ~ R), BWdG (Eq. 6) for gamma in
+        {0.6..1.4} nN/um (R_a = R); dashed where unstable; separated forces as crosses."""
+        draw("plot_dpa_contact", directory, out)
+
+    @plot_app.command("dpa-S4", short_help="Fig. S4: R_c^3 against F per gamma, equivalent JKR modulus.")
+    @_one_line
+    def plot_dpa_S4_cmd(
+        directory: Annotated[Path, typer.Argument(metavar="DIR", help="Sweep folder of "
+                                                  "configs/sweep_dpa_figS4.yaml (dpa contact-radius over cell.gamma).")],
+        out: Annotated[Path | None, typer.Option("--out", "-o", metavar="STEM",
+                                                 help="Output path without suffix (default DIR/plots/dpa_S4).")] = None,
+    ) -> None:
+        """Fig. S4: the cube of the contact radius R_c^3 (um^3) against the held pulling force F (nN),
+        one line per gamma (each point's table DIR/tables/<key>/contact_radius.parquet, gamma from its
+        config); right axis: the combined JKR modulus E^ = 9 pi w R^^2/(2 R_c^3) (Pa) that gives that
+        contact at F = 0 (Eq. 5)."""
+        draw("plot_dpa_S4", directory, out)
 
 
 def _plot_group(app: typer.Typer) -> typer.Typer:
