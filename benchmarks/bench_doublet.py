@@ -1,10 +1,19 @@
 """Benchmark: time per step of an adhering doublet (issue #3), split into detection, contact
-forces, other forces, assembly and PCG.
+forces, other forces, assembly, PCG and the step's checks.
 
 Two Table 1 cells (``configs/adhere.yaml``, 2×2562 vertices by default) adhere for
 ``--settle`` s of simulated time; then ``--steps`` steps are timed. Each part is timed with
 the same calls :class:`cellshell.contact.term.CellCellContact` and
-:class:`cellshell.solver.integrate.Simulation` make, so the parts add up to the step.
+:class:`cellshell.solver.integrate.Simulation` make, so the parts add up to the step:
+"checks" are the step's F_max, v_max and velocity-reversal test (``Simulation.velocities`` /
+``step``), whose numpy reductions go through BLAS.
+
+Baseline in the same run: every step the same system is also solved by the block-form PCG
+(:func:`cellshell.solver.pcg.pcg_kernel` on the concatenated blocks, the solver before the
+solver form of :mod:`cellshell.solver.pcg`), printed with the ratio and the largest velocity
+difference (rounding). ``--threads N`` evaluates the contact pairs on N numba threads
+(:data:`cellshell.contact.pairs.PARALLEL`). ``--cpu`` times thread CPU instead of wall clock
+(steadier when other jobs share the cores).
 
 Run:  python benchmarks/bench_doublet.py [--vertices 2562] [--settle 1.0] [--steps 300] [--model local]
 (prints ms per step; numba compiles on the first call and is cached afterwards)
@@ -20,7 +29,7 @@ import numpy as np
 from cellshell.config import load_config
 from cellshell.experiments.adhere import setup_doublet
 from cellshell.solver.integrate import Simulation, State
-from cellshell.solver.pcg import pcg
+from cellshell.solver.pcg import pcg, pcg_kernel
 
 
 def main() -> None:
@@ -31,7 +40,14 @@ def main() -> None:
     ap.add_argument("--F-res", type=float, default=None, help="CG tolerance, nN (default: config)")
     ap.add_argument("--cold", action="store_true", help="start CG from v = 0, not the last v")
     ap.add_argument("--model", default="local", help="contact.model: local | sphere")
+    ap.add_argument("--threads", type=int, default=1, help="numba threads for the contact pairs")
+    ap.add_argument("--cpu", action="store_true", help="thread CPU time instead of wall clock")
     args = ap.parse_args()
+    import numba
+
+    import cellshell.contact.pairs as pairs_mod
+    numba.set_num_threads(min(args.threads, numba.config.NUMBA_NUM_THREADS))
+    pairs_mod.PARALLEL = args.threads > 1
     over = [f"mesh.vertices={args.vertices}", f"contact.model={args.model}"]
     if args.F_res is not None:
         over.append(f"solver.F_res={args.F_res}")
@@ -41,10 +57,12 @@ def main() -> None:
     st = State(x, np.zeros_like(x))
     while st.t < args.settle:
         st = sim.step(st)
-    T = dict.fromkeys(["detection + curvature", "", "contact forces", "other forces", "assembly",
-                       "PCG", "update"], 0.0)
-    clk = time.perf_counter
+    T = dict.fromkeys(["detection + curvature", "contact forces", "other forces", "assembly",
+                       "PCG", "checks", "update"], 0.0)
+    clk = time.thread_time if args.cpu else time.perf_counter
     n_pairs = n_active = cg = 0
+    t_ref = dv_ref = 0.0
+    cg_ref = 0
     t_all = clk()
     for _ in range(args.steps):
         x = st.x
@@ -55,18 +73,33 @@ def main() -> None:
         b.add(x, F, fb, st.t)
         t1 = clk()
         pairs, kappa = contact.candidates(x)
-        t2 = t3 = clk()
+        t2 = clk()
         contact.forces(x, F, fb, pairs, kappa)
         s = contact.stats
-        t4 = clk()
+        t3 = clk()
         L = fb.build()
+        t4 = clk()
+        v0 = 0.0 * st.v if args.cold else st.v
+        v, it, _ = pcg(L, F, v0, sim.F_res, sim.max_cg_iter)
         t5 = clk()
-        v, it, _ = pcg(L, F, 0.0 * st.v if args.cold else st.v, sim.F_res, sim.max_cg_iter)
+        # the step's checks (Simulation.velocities and .step)
+        np.isfinite(F).all()
+        F_max = float(np.sqrt((F * F).sum(axis=1)).max())
+        vmax = float(np.sqrt((v ** 2).sum(axis=1)).max())
+        sim._check_reversal(v, st, vmax)
         t6 = clk()
-        st = State(x + sim.dt * v, v, st.t + sim.dt, st.step + 1)
+        st = State(x + sim.dt * v, v, st.t + sim.dt, st.step + 1, sim.dt, it, 0.0, F_max)
         t7 = clk()
-        for k, dt in zip(T, (t2 - t1, t3 - t2, t4 - t3, t1 - t0, t5 - t4, t6 - t5, t7 - t6)):
+        for k, dt in zip(T, (t2 - t1, t3 - t2, t1 - t0, t4 - t3, t5 - t4, t6 - t5, t7 - t6)):
             T[k] += dt
+        # baseline: the block-form PCG on the same system (not part of the step)
+        r0 = clk()
+        v_ref, it_ref, _ = pcg_kernel(L.diag, L.pairs, L.blocks, L.lr_u, L.lr_c, np.ascontiguousarray(F),
+                                      np.ascontiguousarray(v0), float(sim.F_res), int(sim.max_cg_iter))
+        t_ref += clk() - r0
+        cg_ref += it_ref
+        dv_ref = max(dv_ref, float(np.abs(v_ref - v).max() / max(np.abs(v_ref).max(), 1e-300)))
+        t_all += clk() - r0          # keep the baseline out of the step's total
         n_pairs += len(pairs)
         n_active += s.n_active
         cg += it
@@ -74,13 +107,16 @@ def main() -> None:
     n = args.steps
     A = 0.5 * (contact.contact_area(a) + contact.contact_area(b))
     print(f"contact.model {args.model} (range h = {contact.h:.3f} µm), F_res {1e3 * sim.F_res:g} pN, "
-          f"{'cold' if args.cold else 'warm'} start")
+          f"{'cold' if args.cold else 'warm'} start, {args.threads} thread(s), "
+          f"{'thread CPU' if args.cpu else 'wall clock'}")
     print(f"doublet 2×{args.vertices} vertices after {args.settle:g} s: R_c = {np.sqrt(A / np.pi):.2f} µm, "
-          f"{n_pairs / n:.0f} candidate / {n_active / n:.0f} active pairs, {cg / n:.1f} CG iterations")
+          f"{n_pairs / n:.0f} candidate / {n_active / n:.0f} active pairs, {cg / n:.1f} CG iterations, "
+          f"{contact.detector.n_builds} list builds")
     for k, v in T.items():
-        if k:
-            print(f"  {k:23s} {1e3 * v / n:7.3f} ms")
+        print(f"  {k:23s} {1e3 * v / n:7.3f} ms")
     print(f"  {'total':23s} {1e3 * total / n:7.3f} ms per step (target ≤ 4 ms)")
+    print(f"  baseline PCG (block form, same systems): {1e3 * t_ref / n:.3f} ms, {cg_ref / n:.1f} iterations; "
+          f"ours {t_ref / max(T['PCG'], 1e-300):.2f}x faster, velocities equal to {dv_ref:.1e} (relative)")
 
 
 if __name__ == "__main__":

@@ -3,9 +3,11 @@
     python benchmarks/bench_step.py [--steps 300]
 
 Prints ms per step at 2562 and 10242 vertices, the split into forces+assembly and PCG, and, on
-the same friction matrix and right-hand side, our numba PCG (cold start) against
-scipy.sparse.linalg.cg with the same block-Jacobi preconditioner and tolerance. Targets
-(issue 2): ≤ 1.5 ms per step at 2562 vertices; our PCG ≥ 2× faster than scipy's.
+the same friction matrix and right-hand side, our numba PCG (cold start) against the block-form
+PCG it replaced (:func:`cellshell.solver.pcg.pcg_kernel` on the concatenated blocks: the
+baseline, same iterates to rounding) and scipy.sparse.linalg.cg with the same block-Jacobi
+preconditioner and tolerance. Targets (issue 2): ≤ 1 ms per step at 2562 vertices; our PCG
+≥ 2× faster than scipy's.
 """
 
 from __future__ import annotations
@@ -20,7 +22,7 @@ import scipy.sparse.linalg as sla
 from cellshell.config import load_config
 from cellshell.model import make_cell
 from cellshell.solver.integrate import Simulation, State
-from cellshell.solver.pcg import _block_jacobi, pcg
+from cellshell.solver.pcg import _block_jacobi, pcg, pcg_kernel
 
 
 def bench(n: int, steps: int) -> None:
@@ -59,6 +61,11 @@ def bench(n: int, steps: int) -> None:
     for _ in range(reps):
         pcg(L, F, None, cfg.solver.F_res)
     t_ours = (time.perf_counter() - t0) / reps
+    t0 = time.perf_counter()
+    for _ in range(reps):
+        v_blk, it_blk, _ = pcg_kernel(L.diag, L.pairs, L.blocks, L.lr_u, L.lr_c, F, np.zeros_like(F),
+                                      cfg.solver.F_res, 2000)
+    t_blk = (time.perf_counter() - t0) / reps
     count = {"n": 0}
     t0 = time.perf_counter()
     for _ in range(reps):
@@ -69,6 +76,8 @@ def bench(n: int, steps: int) -> None:
     print(f"             PCG cold start: ours {t_ours * 1e3:.3f} ms ({it_ours} it, max residual {res * 1e3:.2f} pN), "
           f"scipy cg {t_sp * 1e3:.3f} ms ({count['n'] // reps} it, max residual {res_sp * 1e3:.2f} pN): "
           f"ours {t_sp / t_ours:.1f}x faster")
+    print(f"             baseline (block-form PCG) {t_blk * 1e3:.3f} ms ({it_blk} it): ours {t_blk / t_ours:.2f}x faster, "
+          f"velocities equal to {np.abs(v_blk - v_ours).max() / np.abs(v_blk).max():.1e} (relative)")
 
 
 def main() -> None:

@@ -125,17 +125,68 @@ def _grid_pairs(lo, hi, face_body):
     return out
 
 
+@njit
+def _near_other_bodies(lo, hi, face_body, n_bodies):
+    """Indices of the faces whose box overlaps the bounding box of another body's boxes (the
+    only faces that can pair with one: every face's box lies inside its body's)."""
+    nf = lo.shape[0]
+    blo = np.full((n_bodies, 3), np.inf)
+    bhi = np.full((n_bodies, 3), -np.inf)
+    for f in range(nf):
+        b = face_body[f]
+        for d in range(3):
+            blo[b, d] = min(blo[b, d], lo[f, d])
+            bhi[b, d] = max(bhi[b, d], hi[f, d])
+    keep = np.empty(nf, np.int64)
+    k = 0
+    for f in range(nf):
+        bf = face_body[f]
+        for b in range(n_bodies):
+            if b == bf:
+                continue
+            ok = True
+            for d in range(3):
+                if lo[f, d] > bhi[b, d] or blo[b, d] > hi[f, d]:
+                    ok = False
+                    break
+            if ok:
+                keep[k] = f
+                k += 1
+                break
+    return keep[:k]
+
+
 def find_pairs(x, faces, face_body, margin) -> np.ndarray:
     """Face pairs (P, 2) int64 (f < g, different bodies) whose bounding boxes are closer than
-    ``margin`` (µm) in every axis. x (N, 3) µm, faces (F, 3), face_body (F,). Sorted rows."""
+    ``margin`` (µm) in every axis. x (N, 3) µm, faces (F, 3), face_body (F,). Sorted rows.
+    Only the faces whose box reaches another body's bounding box enter the grid (in a doublet
+    those near the contact): the same pairs."""
     x = np.ascontiguousarray(x, dtype=np.float64)
     faces = np.ascontiguousarray(faces, dtype=np.int64)
     face_body = np.ascontiguousarray(face_body, dtype=np.int64)
     lo, hi = _boxes(x, faces, 0.5 * float(margin))
-    p = _grid_pairs(lo, hi, face_body)
+    if len(faces):
+        keep = _near_other_bodies(lo, hi, face_body, int(face_body.max()) + 1)
+        p = _grid_pairs(np.ascontiguousarray(lo[keep]), np.ascontiguousarray(hi[keep]),
+                        np.ascontiguousarray(face_body[keep]))
+        p = keep[p] if len(p) else p
+    else:
+        p = np.zeros((0, 2), np.int64)
     if len(p):
         p = p[np.lexsort((p[:, 1], p[:, 0]))]
     return p
+
+
+@njit
+def _moved_beyond(x, x_ref, lim2):
+    """True if some node of x is farther than √lim2 from its place in x_ref."""
+    for i in range(x.shape[0]):
+        d0 = x[i, 0] - x_ref[i, 0]
+        d1 = x[i, 1] - x_ref[i, 1]
+        d2 = x[i, 2] - x_ref[i, 2]
+        if d0 * d0 + d1 * d1 + d2 * d2 > lim2:
+            return True
+    return False
 
 
 class ContactDetector:
@@ -154,15 +205,25 @@ class ContactDetector:
         self._faces_ref = None
         self._pairs = np.zeros((0, 2), np.int64)
         self._built = 0.0
+        self._faces_in = np.zeros(0, np.int64)
         self.n_builds = 0
+
+    @property
+    def built_margin(self) -> float:
+        """The margin (µm) the present list is valid for (0 before the first build)."""
+        return self._built
+
+    @property
+    def faces_in_list(self) -> np.ndarray:
+        """The faces of the present list's pairs (sorted, unique)."""
+        return self._faces_in
 
     def needs_rebuild(self, x, faces) -> bool:
         if self._x_ref is None or self._x_ref.shape != np.shape(x):
             return True
         if self._faces_ref.shape != np.shape(faces) or not np.array_equal(self._faces_ref, faces):
             return True
-        disp2 = np.einsum("ij,ij->i", x - self._x_ref, x - self._x_ref).max(initial=0.0)
-        return disp2 > (0.5 * self.skin) ** 2
+        return _moved_beyond(np.ascontiguousarray(x, dtype=np.float64), self._x_ref, (0.5 * self.skin) ** 2)
 
     def pairs(self, x, faces, face_body, need: float = 0.0) -> np.ndarray:
         """Candidate face pairs (P, 2) int64 within max(margin, need) µm (superset)."""
@@ -174,6 +235,7 @@ class ContactDetector:
                 m *= self.GROW
             self._built = m
             self._pairs = find_pairs(x, faces, face_body, m + self.skin)
+            self._faces_in = np.unique(self._pairs)
             self._x_ref = x.copy()
             self._faces_ref = np.array(faces, dtype=np.int64, copy=True)
             self.n_builds += 1

@@ -211,6 +211,34 @@ def clip_convex_work(P, n, C, m, out, cur, nxt):
     return k
 
 
+SEP_EPS = 1e-9     # µm: a separating edge must clear the other triangle by this much
+
+
+@njit
+def triangles_separated(A, B):
+    """True if the CCW 2D triangles A, B (3, 2) are disjoint with an edge of one clearing the
+    other by more than SEP_EPS (then their clip is empty): the cheap exit of the pair kernels,
+    most of whose candidate pairs do not overlap in projection."""
+    eps2 = SEP_EPS * SEP_EPS
+    for t in range(2):
+        P = A if t == 0 else B
+        O = B if t == 0 else A
+        for e in range(3):
+            ax, ay = P[e, 0], P[e, 1]
+            ex = P[(e + 1) % 3, 0] - ax
+            ey = P[(e + 1) % 3, 1] - ay
+            lim = eps2 * (ex * ex + ey * ey)
+            out = True
+            for i in range(3):
+                si = ex * (O[i, 1] - ay) - ey * (O[i, 0] - ax)
+                if si >= 0.0 or si * si <= lim:
+                    out = False
+                    break
+            if out:
+                return True
+    return False
+
+
 @njit
 def ngon(cx, cy, r, out):
     """Regular NGON-gon of the same area as the circle (centre cx, cy, radius r), CCW."""
@@ -248,6 +276,6 @@ def fan_triangles(P, n, out):
 
 __all__ = [
     "triangle_curvature", "vertex_normals_max", "sphere_center", "polygon_area", "clip_convex",
-    "clip_convex_work",
+    "clip_convex_work", "triangles_separated",
     "ngon", "fan_triangles", "MAXV", "NGON",
 ]

@@ -220,6 +220,37 @@ COS_MIN = 0.1         # pairs with a triangle closer to edge-on (|n·n_f| below)
 WORK = 64             # length of the caller-owned work array of integrate_local
 
 
+@njit(inline="always")
+def _cumulative4(u, delta, R, c, sig0, h, g_r, d15, sd, Sd, ha, sr):
+    """:func:`_cumulative` as a tuple (no array traffic in the quadrature loops), the same
+    arithmetic: ha = h/2 (0 if σ0 = 0), sr = σ0/g_r."""
+    g = 0.5 * u / R - delta
+    rep = 0.0
+    stf = 0.0
+    if delta > 0.0:
+        if g < 0.0:
+            q = math.sqrt(-g)
+            rep = c * (2.0 / 3.0) * (d15 - q * q * q)
+            stf = c * (sd - q)
+            lo = -delta if -delta > -g_r else -g_r
+            if g > lo:
+                stf += sr * (g - lo)
+        else:
+            rep = c * (2.0 / 3.0) * d15
+            stf = c * sd + sr * (delta if delta < g_r else g_r)
+    if g < -g_r:
+        S = 0.0
+    elif g < 0.0:
+        S = (g + g_r) ** 2 / (2.0 * g_r)
+    else:
+        hp = h - 0.5 * g_r
+        S = 0.5 * g_r + (g if g < hp else hp)
+    adh = -sig0 * (S - Sd)
+    ga = g if g < ha else ha
+    area = ga + delta if ga + delta > 0.0 else 0.0
+    return R * rep, R * adh, R * area, R * stf
+
+
 @njit
 def integrate_local(Q, nQ, delta, R, Rs, E, sig0, h, g_r, T1, T2, res, sign, wk):
     """Integrate the local law about the origin (the gap field's centre) over the convex CCW
@@ -229,13 +260,10 @@ def integrate_local(Q, nQ, delta, R, Rs, E, sig0, h, g_r, T1, T2, res, sign, wk)
 
     ∫_Q f dA = Σ_e h_e ∫_e G/r² dl and ∫_Q f y dA = Σ_e ν_e ∫_e G dl (divergence theorem for a
     radial f), ν_e the outward normal and h_e = y·ν_e of edge e. wk: float64 work array of
-    length ≥ WORK (no allocation in the pair loops)."""
+    length ≥ WORK (no allocation in the pair loops). The twelve moments are kept in registers
+    (the hot loop of a contact step)."""
     if nQ < 3:
         return
-    I = wk[0:12].reshape((4, 3))
-    I[:] = 0.0
-    G = wk[12:16]
-    Gc = wk[16:20]
     ts = wk[20:30]
     # squared radii where the law changes form: g = −g_r, 0, h/2, h − g_r/2
     br = wk[30:34]
@@ -250,7 +278,11 @@ def integrate_local(Q, nQ, delta, R, Rs, E, sig0, h, g_r, T1, T2, res, sign, wk)
     d15 = delta * math.sqrt(delta) if delta > 0.0 else 0.0
     sd = math.sqrt(delta) if delta > 0.0 else 0.0
     Sd = _adh_S(-delta, h, g_r)
-    _cumulative(u_out, delta, R, c, sig0, h, g_r, d15, sd, Sd, Gc)
+    ha = 0.5 * h if sig0 > 0.0 else 0.0
+    sr = sig0 / g_r
+    Gc0, Gc1, Gc2, Gc3 = _cumulative4(u_out, delta, R, c, sig0, h, g_r, d15, sd, Sd, ha, sr)
+    # I[f] = (h_e∫G_f/r² dl, ∫ν_x G_f dl, ∫ν_y G_f dl) for f = repulsion, adhesion, area, stiffness
+    I00 = I01 = I02 = I10 = I11 = I12 = I20 = I21 = I22 = I30 = I31 = I32 = 0.0
     for e in range(nQ):
         px, py, dx, dy, Le, nux, nuy, he = edge_frame(Q, nQ, e)
         if Le <= 0.0:
@@ -267,10 +299,18 @@ def integrate_local(Q, nQ, delta, R, Rs, E, sig0, h, g_r, T1, T2, res, sign, wk)
             if um >= u_out:
                 # G constant: h_e∫dl/r² is the subtended angle, ∫ν G dl = ν G·length
                 dphi = subtended_angle(px, py, dx, dy, t0, t0 + dt)
-                for f in range(4):
-                    I[f, 0] += Gc[f] * dphi
-                    I[f, 1] += nux * Gc[f] * lp
-                    I[f, 2] += nuy * Gc[f] * lp
+                I00 += Gc0 * dphi
+                I01 += nux * Gc0 * lp
+                I02 += nuy * Gc0 * lp
+                I10 += Gc1 * dphi
+                I11 += nux * Gc1 * lp
+                I12 += nuy * Gc1 * lp
+                I20 += Gc2 * dphi
+                I21 += nux * Gc2 * lp
+                I22 += nuy * Gc2 * lp
+                I30 += Gc3 * dphi
+                I31 += nux * Gc3 * lp
+                I32 += nuy * Gc3 * lp
                 continue
             for q in range(_GX.shape[0]):
                 t = t0 + dt * _GX[q]
@@ -278,12 +318,23 @@ def integrate_local(Q, nQ, delta, R, Rs, E, sig0, h, g_r, T1, T2, res, sign, wk)
                 yx = px + t * dx
                 yy = py + t * dy
                 u = yx * yx + yy * yy
-                _cumulative(u, delta, R, c, sig0, h, g_r, d15, sd, Sd, G)
-                for f in range(4):
-                    if u > 0.0:
-                        I[f, 0] += wq * he * G[f] / u
-                    I[f, 1] += wq * nux * G[f]
-                    I[f, 2] += wq * nuy * G[f]
+                G0, G1, G2, G3 = _cumulative4(u, delta, R, c, sig0, h, g_r, d15, sd, Sd, ha, sr)
+                wh = wq * he
+                wx = wq * nux
+                wy = wq * nuy
+                if u > 0.0:
+                    I00 += wh * G0 / u
+                    I10 += wh * G1 / u
+                    I20 += wh * G2 / u
+                    I30 += wh * G3 / u
+                I01 += wx * G0
+                I02 += wy * G0
+                I11 += wx * G1
+                I12 += wy * G1
+                I21 += wx * G2
+                I22 += wy * G2
+                I31 += wx * G3
+                I32 += wy * G3
     L1 = wk[34:43].reshape((3, 3))
     L2 = wk[43:52].reshape((3, 3))
     affine_bary(T1, L1)
@@ -291,15 +342,15 @@ def integrate_local(Q, nQ, delta, R, Rs, E, sig0, h, g_r, T1, T2, res, sign, wk)
     for s in range(3):
         for j in range(2):
             L = L1 if j == 0 else L2
-            mr = L[s, 0] * I[0, 0] + L[s, 1] * I[0, 1] + L[s, 2] * I[0, 2]
-            ma = L[s, 0] * I[1, 0] + L[s, 1] * I[1, 1] + L[s, 2] * I[1, 2]
-            m1 = L[s, 0] * I[2, 0] + L[s, 1] * I[2, 1] + L[s, 2] * I[2, 2]
+            mr = L[s, 0] * I00 + L[s, 1] * I01 + L[s, 2] * I02
+            ma = L[s, 0] * I10 + L[s, 1] * I11 + L[s, 2] * I12
+            m1 = L[s, 0] * I20 + L[s, 1] * I21 + L[s, 2] * I22
             res[P1 + 3 * j + s] += sign * (mr + ma)
             res[ABS1 + 3 * j + s] += sign * (mr - ma)
             res[AREA1 + 3 * j + s] += sign * m1
-    res[LOAD] += sign * (I[0, 0] + I[1, 0])
-    res[AREA] += sign * I[2, 0]
-    res[STIFF] += sign * I[3, 0]
+    res[LOAD] += sign * (I00 + I10)
+    res[AREA] += sign * I20
+    res[STIFF] += sign * I30
 
 
 def local_load(delta, R, E, w, h, ramp=RAMP):

@@ -65,10 +65,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+import numba
+from numba import prange
+
 from cellshell._numba import njit
-from cellshell.contact.geometry import MAXV, clip_convex_work
+from cellshell.contact.geometry import MAXV, clip_convex_work, triangles_separated
 from cellshell.contact.law import WORK, integrate_law, law_range
-from cellshell.contact.local_law import (COS_MIN, MODE_LOCAL, add_face_forces, gap_add_triangle, gap_finish,
+from cellshell.contact.local_law import (COS_MIN, MODE_LOCAL, gap_add_triangle, gap_finish,
                                          shift_polygon)
 from cellshell.contact.maugis_dugdale import MODE_FULL, MODE_GEOMETRIC, STATE_NONE
 from cellshell.contact.polygon import ccw_copy, frame_into, heights_into, project
@@ -140,33 +143,69 @@ def face_sphere_into(x, faces, f, kappa, kappa_min, S):
 @njit
 def cap_height_max(x, faces, kappa, kappa_min):
     """Largest cap height bound b (µm) of the local law's rounded triangles
-    (:func:`face_sphere_into`); faces with NaN κ are skipped. A rounded triangle reaches at most
-    b beyond its flat one, so two of them interact up to h + 2·b_max apart."""
-    S = np.empty((1, N_SPHERE))
-    one = np.zeros(1)
+    (:func:`face_sphere_into`, the same arithmetic without the rest of the sphere table); faces
+    with NaN κ are skipped. A rounded triangle reaches at most b beyond its flat one, so two of
+    them interact up to h + 2·b_max apart."""
     b = 0.0
     for f in range(faces.shape[0]):
         if not kappa[f] == kappa[f]:
             continue
-        one[0] = kappa[f]
-        face_sphere_into(x, faces[f:f + 1], 0, one, kappa_min, S)
-        if S[0, 12] > b:
-            b = S[0, 12]
+        i0, i1, i2 = faces[f, 0], faces[f, 1], faces[f, 2]
+        ax, ay, az = x[i1, 0] - x[i0, 0], x[i1, 1] - x[i0, 1], x[i1, 2] - x[i0, 2]
+        bx, by, bz = x[i2, 0] - x[i0, 0], x[i2, 1] - x[i0, 1], x[i2, 2] - x[i0, 2]
+        aa = ax * ax + ay * ay + az * az
+        bb = bx * bx + by * by + bz * bz
+        k = kappa[f] if kappa[f] > kappa_min else kappa_min
+        R = 1.0 / k
+        ll = max(aa, bb, (bx - ax) ** 2 + (by - ay) ** 2 + (bz - az) ** 2)
+        kc = min(0.5 * k, 3.0 * R / ll)
+        bf = kc * ll / 3.0
+        if bf > b:
+            b = bf
     return b
 
 
 # ---------------------------------------------------------------- the pair kernel
+# Two passes, so that the expensive one can run on several threads and the results stay those
+# of one serial loop: _eval_pairs (any order, any thread) evaluates each pair into its own row
+# of pair_out and rec; _scatter_pairs then adds the active pairs' forces, areas, normals and
+# friction blocks in pair order, with the arithmetic of a single loop.
+R_N, R_T1, R_T2, R_GZ, R_RES = 0, 3, 6, 9, 13     # columns of rec: n, t1, t2, ∇z (α, β), res
+NREC = R_RES + N_RES
+PAIR_CHUNKS = 32                                   # pieces of the pair list for the threads
+#: evaluate the pairs on numba's threads (the results are those of the serial loop). Off by
+#: default: measured on the 2-core machine next to another job, a doublet step took 25 ms with 2
+#: threads against 15 ms with 1 (OpenMP's spinning workers starve the serial parts that follow)
+#: and the same with OMP_WAIT_POLICY=passive; worth trying on an idle machine.
+PARALLEL = False
+
+
 @njit
-def _cell_contact_kernel(x, faces, face_body, kappa, pairs, E_body, nu_body, w_mat, h0,
-                         lam_n, lam_t, kappa_min, kappa_rep, mode, quad, dt_stiff, F, node_area, node_normal,
-                         fr_pairs, fr_blocks, pair_out):
-    """pair_out (P, 6): [state, δ, a, c, ∫p (nN, > 0 repulsive), A^c]; fr_* (9P, ...): the
-    9 friction blocks of the k-th active pair in rows 9k..9k+8. mode: MODE_FULL / MODE_GEOMETRIC
-    (sphere model) or MODE_LOCAL (:mod:`.local_law`, h0 is then its range h, and kappa_rep
-    1/µm floors the curvature of its repulsion only); dt_stiff (s)
-    adds dt·∂P/∂δ of the local law to the normal friction (linearly implicit contact).
-    Returns the number of active pairs."""
-    npairs = pairs.shape[0]
+def _pair_spheres(x, faces, face_body, kappa, kappa_min, pairs, S, done):
+    """S[f] (:func:`face_sphere_into`) for every face of a pair between different bodies."""
+    for f in range(faces.shape[0]):
+        done[f] = False
+    for p in range(pairs.shape[0]):
+        fa = pairs[p, 0]
+        fb = pairs[p, 1]
+        if face_body[fa] == face_body[fb]:
+            continue
+        if not done[fa]:
+            face_sphere_into(x, faces, fa, kappa, kappa_min, S)
+            done[fa] = True
+        if not done[fb]:
+            face_sphere_into(x, faces, fb, kappa, kappa_min, S)
+            done[fb] = True
+
+
+@njit
+def _eval_pairs(lo, hi, x, faces, face_body, S, pairs, E_body, nu_body, w_mat, h0, kappa_rep, mode,
+                quad, pair_out, rec, kappa, kappa_min, done, lazy):
+    """Pairs lo..hi−1: pair_out[p] (zero for a pair without contact) and, for an active pair,
+    rec[p] = [n, t1, t2, ∇z_α, ∇z_β, res] (the pair frame, the flat triangles' slopes of the local
+    law and the integrals, :mod:`.slots`). Work arrays are its own (one call per thread). lazy:
+    fill the sphere table S on first use of a face (done[f] cleared by the caller), else S holds
+    every pair's faces already (:func:`_pair_spheres`)."""
     T1 = np.empty((3, 2))
     T2 = np.empty((3, 2))
     C1 = np.empty((3, 2))
@@ -174,15 +213,11 @@ def _cell_contact_kernel(x, faces, face_body, kappa, pairs, E_body, nu_body, w_m
     Q = np.empty((MAXV, 2))
     res = np.empty(N_RES)
     wk = np.empty(WORK)
-    B = np.empty((3, 3))
-    S = np.empty((faces.shape[0], N_SPHERE))
-    done = np.zeros(faces.shape[0], np.bool_)
     n = np.empty(3)
     t1 = np.empty(3)
     t2 = np.empty(3)
     W1 = np.empty((MAXV, 2))
     W2 = np.empty((MAXV, 2))
-    mu = np.empty(6)
     L1 = np.empty((3, 3))
     L2 = np.empty((3, 3))
     gap = np.empty(4)
@@ -190,31 +225,32 @@ def _cell_contact_kernel(x, faces, face_body, kappa, pairs, E_body, nu_body, w_m
     zb = np.empty(3)
     gax = gay = gbx = gby = 0.0
     rng = law_range(mode, h0)
-    n_active = 0
-    for p in range(npairs):
-        pair_out[p] = 0.0
+    for p in range(lo, hi):
+        for k in range(6):
+            pair_out[p, k] = 0.0
         fa = pairs[p, 0]
         fb = pairs[p, 1]
         A = face_body[fa]
         Bb = face_body[fb]
         if A == Bb:
             continue
-        ta = faces[fa]
-        tb = faces[fb]
-        if not done[fa]:
-            face_sphere_into(x, faces, fa, kappa, kappa_min, S)
-            done[fa] = True
-        if not done[fb]:
-            face_sphere_into(x, faces, fb, kappa, kappa_min, S)
-            done[fb] = True
+        if lazy:
+            if not done[fa]:
+                face_sphere_into(x, faces, fa, kappa, kappa_min, S)
+                done[fa] = True
+            if not done[fb]:
+                face_sphere_into(x, faces, fb, kappa, kappa_min, S)
+                done[fb] = True
         dx = S[fb, 0] - S[fa, 0]
         dy = S[fb, 1] - S[fa, 1]
         dz = S[fb, 2] - S[fa, 2]
         dist = math.sqrt(dx * dx + dy * dy + dz * dz)
         nx, ny, nz = dx / dist, dy / dist, dz / dist
-        if nx * S[fa, 5] + ny * S[fa, 6] + nz * S[fa, 7] <= 0.0:
+        ca = nx * S[fa, 5] + ny * S[fa, 6] + nz * S[fa, 7]
+        if ca <= 0.0:
             continue
-        if nx * S[fb, 5] + ny * S[fb, 6] + nz * S[fb, 7] >= 0.0:
+        cb = nx * S[fb, 5] + ny * S[fb, 6] + nz * S[fb, 7]
+        if cb >= 0.0:
             continue
         # exact early rejection: the projections on the plane ⊥ n lie in the discs (g_α, ρ_α)
         # and (g_β, ρ_β); if those are disjoint, Q is empty
@@ -229,6 +265,8 @@ def _cell_contact_kernel(x, faces, face_body, kappa, pairs, E_body, nu_body, w_m
         delta = RA + S[fb, 3] - dist
         if delta <= -rng:                               # beyond the law's fixed range
             continue
+        ta = faces[fa]
+        tb = faces[fb]
         n[0], n[1], n[2] = nx, ny, nz
         CA = S[fa, :3]
         # project about C_A: x_C − C_A ∥ n, so these are the coordinates about x_C as well
@@ -237,13 +275,14 @@ def _cell_contact_kernel(x, faces, face_body, kappa, pairs, E_body, nu_body, w_m
         project(x, tb, CA, t1, t2, T2)
         ccw_copy(T1, C1)
         ccw_copy(T2, C2)
+        if triangles_separated(C1, C2):
+            continue                     # empty Q (most pairs past the bounding discs)
         nQ = clip_convex_work(C1, 3, C2, 3, Q, W1, W2)
         if nQ < 3:
             continue
         Rh = 1.0 / (S[fa, 4] + S[fb, 4])
         if mode == MODE_LOCAL:
-            if (nx * S[fa, 5] + ny * S[fa, 6] + nz * S[fa, 7] < COS_MIN
-                    or -(nx * S[fb, 5] + ny * S[fb, 6] + nz * S[fb, 7]) < COS_MIN):
+            if ca < COS_MIN or -cb < COS_MIN:
                 continue                 # nearly edge-on along n: its gap along n is ill-posed
             # the gap of the rounded triangles themselves (flat triangle + cap, along n)
             heights_into(x, ta, CA, n, za)
@@ -264,54 +303,136 @@ def _cell_contact_kernel(x, faces, face_body, kappa, pairs, E_body, nu_body, w_m
             continue
         if res[AREA] <= 1e-12 * c * c and res[ABS1] + res[ABS1 + 1] + res[ABS1 + 2] <= 0.0:
             continue                     # polygon outside the interaction disc (up to rounding)
-        area = res[AREA]
         pair_out[p, 0] = st
         pair_out[p, 1] = delta
         pair_out[p, 2] = a
         pair_out[p, 3] = c
         pair_out[p, 4] = res[LOAD]
-        pair_out[p, 5] = area
+        pair_out[p, 5] = res[AREA]
+        for d in range(3):
+            rec[p, R_N + d] = n[d]
+            rec[p, R_T1 + d] = t1[d]
+            rec[p, R_T2 + d] = t2[d]
+        rec[p, R_GZ] = gax
+        rec[p, R_GZ + 1] = gay
+        rec[p, R_GZ + 2] = gbx
+        rec[p, R_GZ + 3] = gby
+        for k in range(N_RES):
+            rec[p, R_RES + k] = res[k]
+
+
+@njit(parallel=True)
+def _eval_pairs_threads(nchunk, x, faces, face_body, S, pairs, E_body, nu_body, w_mat, h0, kappa_rep,
+                        mode, quad, pair_out, rec, kappa, kappa_min, done):
+    """:func:`_eval_pairs` over nchunk pieces of the pair list on numba's threads (S filled
+    beforehand, :func:`_pair_spheres`)."""
+    P = pairs.shape[0]
+    for c in prange(nchunk):
+        _eval_pairs(c * P // nchunk, (c + 1) * P // nchunk, x, faces, face_body, S, pairs, E_body,
+                    nu_body, w_mat, h0, kappa_rep, mode, quad, pair_out, rec, kappa, kappa_min, done, False)
+
+
+@njit
+def _scatter_pairs(faces, pairs, pair_out, rec, lam_n, lam_t, mode, dt_stiff, F, node_area, node_normal):
+    """The active pairs' nodal forces into F, areas and normals, in pair order; returns their
+    friction blocks (9 per active pair, rows 9k..9k+8 for the k-th), the pair states and the
+    active pairs: (fr_pairs (9K, 2), fr_blocks (9K, 3, 3), state (P,) int64, active (K,)). The arithmetic of :func:`.local_law.add_face_forces` (local law) and
+    of S5–S6 (sphere model), written out on the rows of rec."""
+    npairs = pairs.shape[0]
+    state = np.empty(npairs, np.int64)
+    K = 0
+    for p in range(npairs):
+        state[p] = int(pair_out[p, 0])
+        if pair_out[p, 0] > 0.0:
+            K += 1
+    active = np.empty(K, np.int64)
+    fr_pairs = np.empty((9 * K, 2), np.int64)
+    fr_blocks = np.empty((9 * K, 3, 3))
+    B = np.empty((3, 3))
+    mu = np.empty(6)
+    n = np.empty(3)
+    q = 0
+    k_act = 0
+    for p in range(npairs):
+        if not pair_out[p, 0] > 0.0:
+            continue
+        active[k_act] = p
+        k_act += 1
+        fa = pairs[p, 0]
+        fb = pairs[p, 1]
+        n[0], n[1], n[2] = rec[p, R_N], rec[p, R_N + 1], rec[p, R_N + 2]
+        area = pair_out[p, 5]
         # friction weights μ (|p|-weighted barycentric), S24
         for s in range(3):
-            m1 = res[ABS1 + s] if res[ABS1 + s] > 0.0 else 0.0
-            m2 = res[ABS2 + s] if res[ABS2 + s] > 0.0 else 0.0
-            mu[s] = m1
-            mu[3 + s] = m2
+            m1 = rec[p, R_RES + ABS1 + s]
+            m2 = rec[p, R_RES + ABS2 + s]
+            mu[s] = m1 if m1 > 0.0 else 0.0
+            mu[3 + s] = m2 if m2 > 0.0 else 0.0
         s1 = mu[0] + mu[1] + mu[2]
         s2 = mu[3] + mu[4] + mu[5]
         if s1 <= 0.0 or s2 <= 0.0:      # no pressure (w = 0 at r ≥ a): area weights
             for s in range(3):
-                mu[s] = max(res[AREA1 + s], 0.0)
-                mu[3 + s] = max(res[AREA2 + s], 0.0)
+                mu[s] = max(rec[p, R_RES + AREA1 + s], 0.0)
+                mu[3 + s] = max(rec[p, R_RES + AREA2 + s], 0.0)
             s1 = mu[0] + mu[1] + mu[2]
             s2 = mu[3] + mu[4] + mu[5]
         if mode == MODE_LOCAL:
-            add_face_forces(F, ta, res[P1:P1 + 3], -1.0, n, t1, t2, gax, gay)
-            add_face_forces(F, tb, res[P2:P2 + 3], 1.0, n, t1, t2, gbx, gby)
+            # side·P_s·(n − ∇z) on each triangle's vertices (add_face_forces)
+            for side, f, c0, g0 in ((-1.0, fa, P1, R_GZ), (1.0, fb, P2, R_GZ + 2)):
+                gx = rec[p, g0]
+                gy = rec[p, g0 + 1]
+                for s in range(3):
+                    i = faces[f, s]
+                    Ps = rec[p, R_RES + c0 + s]
+                    for d in range(3):
+                        F[i, d] += side * Ps * (rec[p, R_N + d] - gx * rec[p, R_T1 + d] - gy * rec[p, R_T2 + d])
         for s in range(3):
-            i = ta[s]
-            k = tb[s]
+            i = faces[fa, s]
+            k = faces[fb, s]
+            a1 = rec[p, R_RES + AREA1 + s]
+            a2 = rec[p, R_RES + AREA2 + s]
             for dd in range(3):
                 if mode != MODE_LOCAL:
-                    F[i, dd] -= res[P1 + s] * n[dd]
-                    F[k, dd] += res[P2 + s] * n[dd]
-                node_normal[i, dd] += res[AREA1 + s] * n[dd]
-                node_normal[k, dd] -= res[AREA2 + s] * n[dd]
-            node_area[i] += res[AREA1 + s]
-            node_area[k] += res[AREA2 + s]
-        friction_blocks(n, area, lam_n, lam_t, dt_stiff * res[STIFF], B)
-        q = 9 * n_active
+                    F[i, dd] -= rec[p, R_RES + P1 + s] * n[dd]
+                    F[k, dd] += rec[p, R_RES + P2 + s] * n[dd]
+                node_normal[i, dd] += a1 * n[dd]
+                node_normal[k, dd] -= a2 * n[dd]
+            node_area[i] += a1
+            node_area[k] += a2
+        friction_blocks(n, area, lam_n, lam_t, dt_stiff * rec[p, R_RES + STIFF], B)
+        for s in range(3):
+            mu[s] = mu[s] / s1
+            mu[3 + s] = mu[3 + s] / s2
         for s in range(3):
             for u in range(3):
-                wik = (mu[s] / s1 + mu[3 + u] / s2) / 6.0
-                fr_pairs[q, 0] = ta[s]
-                fr_pairs[q, 1] = tb[u]
-                for r in range(3):
+                wik = (mu[s] + mu[3 + u]) / 6.0
+                fr_pairs[q, 0] = faces[fa, s]
+                fr_pairs[q, 1] = faces[fb, u]
+                for rr in range(3):
                     for v in range(3):
-                        fr_blocks[q, r, v] = wik * B[r, v]
+                        fr_blocks[q, rr, v] = wik * B[rr, v]
                 q += 1
-        n_active += 1
-    return n_active
+    return fr_pairs, fr_blocks, state, active
+
+
+class PairBuffers:
+    """Arrays :func:`cell_contact` reuses from one call to the next (the sphere table and the
+    per-pair records), grown on demand. Hold one per contact term."""
+
+    def __init__(self):
+        self.S = np.empty((0, N_SPHERE))
+        self.done = np.empty(0, np.bool_)
+        self.rec = np.empty((0, NREC))
+        self.out = np.empty((0, 6))
+
+    def get(self, n_faces: int, n_pairs: int):
+        if self.S.shape[0] != n_faces:
+            self.S = np.empty((n_faces, N_SPHERE))
+            self.done = np.empty(n_faces, np.bool_)
+        if self.rec.shape[0] < n_pairs:
+            m = max(n_pairs, int(1.25 * self.rec.shape[0]))
+            self.rec = np.empty((m, NREC))
+        return self.S, self.done, self.rec[:n_pairs]
 
 
 @dataclass(frozen=True)
@@ -351,7 +472,7 @@ def _as_body_matrix(w, n_bodies):
 def cell_contact(x, faces, face_body, kappa_face, pairs, E_body, nu_body, w, h0,
                  lambda_n=0.0, lambda_t=0.0, F=None, fric=None, node_area=None,
                  node_normal=None, kappa_min=1e-3, md_mode="geometric",
-                 quadrature="exact", dt_stiff=0.0, kappa_rep=0.0) -> ContactStats:
+                 quadrature="exact", dt_stiff=0.0, kappa_rep=0.0, buffers=None) -> ContactStats:
     """MD contact forces between triangles of different bodies (S1–S6, S23–S25).
 
     x (N, 3) µm; faces (F, 3) int64 global node indices; face_body (F,) int64;
@@ -363,7 +484,8 @@ def cell_contact(x, faces, face_body, kappa_face, pairs, E_body, nu_body, w, h0,
     quadrature is always exact); quadrature "exact" (edge integrals, default) or "gauss7" (the
     paper's 7-point rule, see the module docstring); dt_stiff s: time step of the linearly
     implicit contact stiffness (local law only; 0 = explicit); kappa_rep 1/µm: curvature floor
-    of the local law's repulsion (0 = kappa_min).
+    of the local law's repulsion (0 = kappa_min); buffers: a :class:`PairBuffers` to reuse.
+    With :data:`PARALLEL` the pairs are evaluated on numba's threads (the same results).
     Adds into F (N, 3) nN, node_area (N,) µm², node_normal (N, 3) µm² (area-weighted, towards the
     other body, not normalised) and fric (a FrictionBuilder; pair blocks nN·s/µm) when given.
     """
@@ -386,20 +508,25 @@ def cell_contact(x, faces, face_body, kappa_face, pairs, E_body, nu_body, w, h0,
     if node_normal is None:
         node_normal = np.zeros((N, 3))
     P = pairs.shape[0]
-    fr_pairs = np.empty((9 * P, 2), np.int64)
-    fr_blocks = np.empty((9 * P, 3, 3))
+    if buffers is None:
+        buffers = PairBuffers()
+    S, done, rec = buffers.get(faces.shape[0], P)
     out = np.empty((P, 6))
-    n_act = _cell_contact_kernel(x, faces, face_body, kappa_face, pairs, E_body, nu_body, w_mat,
-                                 float(h0), float(lambda_n), float(lambda_t), float(kappa_min),
-                                 float(kappa_rep),
-                                 md_mode_code(md_mode), quadrature_code(quadrature),
-                                 float(dt_stiff), F,
-                                 node_area, node_normal, fr_pairs, fr_blocks, out)
-    active = out[:, 0] > 0
-    if fric is not None and n_act:
-        fric.add_pairs(fr_pairs[:9 * n_act], fr_blocks[:9 * n_act])
-    return ContactStats(int(active.sum()), float(out[active, 5].sum()),
-                        float(out[active, 4].sum()), out[:, 0].astype(np.int64), out[:, 1],
+    mode = md_mode_code(md_mode)
+    args = (x, faces, face_body, S, pairs, E_body, nu_body, w_mat, float(h0), float(kappa_rep), mode,
+            quadrature_code(quadrature), out, rec, kappa_face, float(kappa_min), done)
+    if PARALLEL and P >= 2 * PAIR_CHUNKS and numba.get_num_threads() > 1:
+        _pair_spheres(x, faces, face_body, kappa_face, float(kappa_min), pairs, S, done)
+        _eval_pairs_threads(PAIR_CHUNKS, *args)
+    else:
+        done[:] = False
+        _eval_pairs(0, P, *args, True)
+    fr_pairs, fr_blocks, state, active = _scatter_pairs(faces, pairs, out, rec, float(lambda_n), float(lambda_t),
+                                                        mode, float(dt_stiff), F, node_area, node_normal)
+    if fric is not None and len(fr_pairs):
+        fric.add_pairs(fr_pairs, fr_blocks)
+    return ContactStats(len(active), float(out[active, 5].sum()),
+                        float(out[active, 4].sum()), state, out[:, 1],
                         out[:, 2], out[:, 3], out[:, 4], out[:, 5])
 
 
@@ -410,4 +537,4 @@ def cell_contact_forces(x, faces, face_body, kappa_face, pairs, E_body, nu_body,
     return F, st
 
 
-__all__ = ["cell_contact", "cell_contact_forces", "ContactStats", "cap_height_max"]
+__all__ = ["cell_contact", "cell_contact_forces", "ContactStats", "PairBuffers", "cap_height_max"]

@@ -186,5 +186,11 @@ def edge_splits(px, py, dx, dy, radii2, ts):
                 nt += 1
     ts[nt] = 1.0
     nt += 1
-    ts[:nt].sort()
+    for i in range(2, nt - 1):          # insertion sort of the few interior roots (ts[0] = 0 and
+        v = ts[i]                       # ts[nt−1] = 1 are in place already)
+        j = i - 1
+        while j >= 1 and ts[j] > v:
+            ts[j + 1] = ts[j]
+            j -= 1
+        ts[j + 1] = v
     return nt

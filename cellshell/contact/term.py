@@ -19,7 +19,7 @@ from cellshell._numba import njit
 
 from cellshell.contact import ContactDetector, Plane, cell_contact, triangle_curvature
 from cellshell.contact.local_law import MODE_LOCAL
-from cellshell.contact.pairs import cap_height_max
+from cellshell.contact.pairs import PairBuffers, cap_height_max
 
 
 def mean_edge_length(mesh) -> float:
@@ -147,6 +147,7 @@ class CellCellContact:
         self.node_area = np.zeros(n)
         self.node_normal = np.zeros((n, 3))
         self.stats = None
+        self._buffers = PairBuffers()       # the pair kernel's sphere table and records, reused
 
     @classmethod
     def from_config(cls, cells, contact) -> "CellCellContact":
@@ -159,11 +160,25 @@ class CellCellContact:
                    implicit=contact.implicit)
 
     def candidates(self, x):
-        """(pairs (P, 2), κ (F,) 1/µm): the candidate face pairs and the curvatures they need."""
+        """(pairs (P, 2), κ (F,) 1/µm): the candidate face pairs and the curvatures they need
+        (NaN for the faces of no pair).
+
+        Local law: the search margin h + 2·b_max + GUARD takes b_max over the faces that can be
+        near contact. While the detector's list stays valid (no node moved more than skin/2),
+        those are the faces of its pairs: every other face is farther than the list's margin
+        from each face of another body, so only the list's faces get κ and caps (~10 % of a
+        doublet's faces). A list about to be rebuilt (first call, a node moved too far) takes
+        b_max over all faces, and so does the list rebuilt for a larger margin."""
         if self.md_mode == "local":
+            det = self.detector
+            if det.built_margin > 0.0 and not det.needs_rebuild(x, self.faces):
+                kappa = triangle_curvature(x, self.faces, only=det.faces_in_list)
+                need = self.h + 2.0 * cap_height_max(x, self.faces, kappa, self.kappa_min) + self.GUARD
+                if need <= det.built_margin:
+                    return det.pairs(x, self.faces, self.face_body, need), kappa
             kappa = triangle_curvature(x, self.faces)
             need = self.h + 2.0 * cap_height_max(x, self.faces, kappa, self.kappa_min) + self.GUARD
-            return self.detector.pairs(x, self.faces, self.face_body, need), kappa
+            return det.pairs(x, self.faces, self.face_body, need), kappa
         pairs = self.detector.pairs(x, self.faces, self.face_body)
         return pairs, triangle_curvature(x, self.faces, only=pairs)
 
@@ -182,7 +197,7 @@ class CellCellContact:
                                   md_mode=self.md_mode, kappa_min=self.kappa_min,
                                   quadrature=self.quadrature,
                                   dt_stiff=fb.dt if (self.implicit and fb is not None) else 0.0,
-                                  kappa_rep=self.kappa_rep)
+                                  kappa_rep=self.kappa_rep, buffers=self._buffers)
         if self.md_mode == "local":
             remove_rigid_residual(x, Fc)
         F += Fc
@@ -204,6 +219,21 @@ def plane_law(contact, cell, w: float) -> tuple[dict, float]:
                 md_mode="local" if local else "geometric", quadrature=contact.quadrature,
                 kappa_min=1e-3 if local else 1.0 / R_max, kappa_rep=1.0 / R_max,
                 implicit=local and contact.implicit), h
+
+
+def faces_within_reach(x, faces, d, reach: float, kappa_min: float, pre_margin: float):
+    """(face indices, κ (F,) 1/µm of those faces) of the faces whose distance d (F,) µm to a rigid
+    wall is below its ``reach`` (µm) plus twice the largest cap height b of the nearby rounded
+    triangles (+ GUARD): the candidates of a wall contact. Faces within reach + ``pre_margin``
+    are looked at first; if their caps reach beyond it (2b + GUARD > pre_margin) all faces are."""
+    near = np.flatnonzero(d < reach + pre_margin)
+    kappa = triangle_curvature(x, faces, only=near)
+    b = cap_height_max(x, faces, kappa, kappa_min)
+    if 2.0 * b + CellCellContact.GUARD > pre_margin:
+        kappa = triangle_curvature(x, faces)
+        b = cap_height_max(x, faces, kappa, kappa_min)
+        near = np.arange(len(faces))
+    return near[d[near] < reach + 2.0 * b + CellCellContact.GUARD], kappa
 
 
 class _ToPlateNode:
@@ -230,7 +260,6 @@ class PlaneContact:
     After each step: ``force`` (3,) nN, the plane's force on the cells; ``node_area`` (N,) µm².
     """
 
-    GUARD = CellCellContact.GUARD
     PRE_MARGIN = 1.0    # µm beyond the range within which faces are looked at (caps bounded below)
 
     def __init__(self, cells, plane: Plane, E: float, nu: float, node: int | None = None,
@@ -246,18 +275,9 @@ class PlaneContact:
         pl = self.plane
         if self.node is not None:
             pl.p0 = np.array(x[self.node], float)
-        # faces whose nearest vertex lies within reach of the plane: the law's range plus
-        # twice the largest cap height of the nearby rounded triangles (PRE_MARGIN µm at most,
-        # else all faces count)
+        # faces whose nearest vertex lies within reach of the plane
         d = ((x - pl.p0) @ pl.nw)[self.faces].min(axis=1)
-        near = np.flatnonzero(d < pl.h0 + self.PRE_MARGIN)
-        kappa = triangle_curvature(x, self.faces, only=near)
-        b = cap_height_max(x, self.faces, kappa, pl.kappa_min)
-        if 2.0 * b + self.GUARD > self.PRE_MARGIN:
-            kappa = triangle_curvature(x, self.faces)
-            b = cap_height_max(x, self.faces, kappa, pl.kappa_min)
-            near = np.arange(len(self.faces))
-        near = near[d[near] < pl.h0 + 2.0 * b + self.GUARD]
+        near, kappa = faces_within_reach(x, self.faces, d, pl.h0, pl.kappa_min, self.PRE_MARGIN)
         Fc = np.zeros_like(F)
         self.node_area = np.zeros(len(x))
         normal = np.zeros((len(x), 3))
@@ -297,7 +317,6 @@ class BeadContact:
 
     After each step: ``force`` (3,) nN, the bead's force on the cells; ``node_area`` (N,) µm²."""
 
-    GUARD = CellCellContact.GUARD
     PRE_MARGIN = PlaneContact.PRE_MARGIN
 
     def __init__(self, cells, bead, E: float, nu: float, load=(0.0, 0.0, 0.0), zeta: float = 1.0):
@@ -316,18 +335,11 @@ class BeadContact:
     def add(self, x, F, fb, t) -> None:
         bd = self.bead
         xb = x[bd.node]
-        # faces whose nearest vertex lies within reach of the bead surface: the law's range, twice
-        # the largest cap height of the nearby rounded triangles and a (stretched) edge length
+        # faces whose nearest vertex lies within reach of the bead surface (and a stretched edge
+        # length: a face's points closest to the bead need not be its vertices)
         d = np.sqrt(((x[self.faces] - xb) ** 2).sum(axis=2)).min(axis=1) - bd.R
-        reach = bd.h0 + 2.0 * self.edge_max
-        near = np.flatnonzero(d < reach + self.PRE_MARGIN)
-        kappa = triangle_curvature(x, self.faces, only=near)
-        b = cap_height_max(x, self.faces, kappa, bd.kappa_min)
-        if 2.0 * b + self.GUARD > self.PRE_MARGIN:
-            kappa = triangle_curvature(x, self.faces)
-            b = cap_height_max(x, self.faces, kappa, bd.kappa_min)
-            near = np.arange(len(self.faces))
-        near = near[d[near] < reach + 2.0 * b + self.GUARD]
+        near, kappa = faces_within_reach(x, self.faces, d, bd.h0 + 2.0 * self.edge_max, bd.kappa_min,
+                                         self.PRE_MARGIN)
         Fc = np.zeros_like(F)
         self.node_area = np.zeros(len(x))
         normal = np.zeros((len(x), 3))

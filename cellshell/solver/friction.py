@@ -10,8 +10,9 @@
 
 With every D_i and B_p symmetric positive semi-definite (and Σ D_i positive definite for a
 free body) Λ is symmetric positive definite. :class:`FrictionBuilder` collects the pieces of
-one time step; :meth:`FrictionBuilder.build` concatenates them into a :class:`FrictionMatrix`
-that the numba PCG (:mod:`cellshell.solver.pcg`) applies without forming the 3N×3N CSR;
+one time step; :meth:`FrictionBuilder.build` hands them as a :class:`FrictionMatrix` (the pair
+blocks in the parts the terms added, concatenated only on use) to the numba PCG
+(:mod:`cellshell.solver.pcg`), which applies Λ without forming the 3N×3N CSR;
 :meth:`FrictionMatrix.to_csr` forms it for checks against scipy.
 
 Linearly implicit step (``solver.scheme: implicit``, :mod:`cellshell.solver.integrate`). The
@@ -24,27 +25,51 @@ contact terms have their own switch (``contact.implicit``) and use the step ``dt
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 import scipy.sparse as sp
 
 
-@dataclass(frozen=True)
 class FrictionMatrix:
     """Assembled block form of Λ (+ h·H). Shapes: diag (N,3,3), pairs (P,2) int64, blocks (P,3,3),
-    rank-one parts lr_u (M,N,3) with coefficients lr_c (M,): Λ += Σ_m lr_c[m]·u_m·u_mᵀ."""
+    rank-one parts lr_u (M,N,3) with coefficients lr_c (M,): Λ += Σ_m lr_c[m]·u_m·u_mᵀ.
 
-    diag: np.ndarray
-    pairs: np.ndarray
-    blocks: np.ndarray
-    lr_u: np.ndarray | None = None
-    lr_c: np.ndarray | None = None
+    :meth:`FrictionBuilder.build` passes the pair blocks as the parts the terms added
+    (``parts``: a list of (pairs, blocks)); ``pairs`` and ``blocks`` are their concatenation,
+    formed on first use only (the PCG reads the parts, :mod:`cellshell.solver.pcg`)."""
 
-    def __post_init__(self):
-        if self.lr_u is None:
-            object.__setattr__(self, "lr_u", np.zeros((0, self.diag.shape[0], 3)))
-            object.__setattr__(self, "lr_c", np.zeros(0))
+    def __init__(self, diag, pairs=None, blocks=None, lr_u=None, lr_c=None, parts=None):
+        self.diag = diag
+        if parts is None:
+            if pairs is None:
+                pairs, blocks = np.zeros((0, 2), np.int64), np.zeros((0, 3, 3))
+            parts = [(pairs, blocks)] if len(pairs) else []
+        self.parts = list(parts)
+        self._pairs, self._blocks = pairs, blocks
+        if lr_u is None:
+            lr_u, lr_c = np.zeros((0, diag.shape[0], 3)), np.zeros(0)
+        self.lr_u, self.lr_c = lr_u, lr_c
+        self._solver_form = None   # the PCG's form of the blocks (cellshell.solver.pcg)
+
+    def _concatenate(self) -> None:
+        if not self.parts:
+            self._pairs, self._blocks = np.zeros((0, 2), np.int64), np.zeros((0, 3, 3))
+        elif len(self.parts) == 1:
+            self._pairs, self._blocks = self.parts[0]
+        else:
+            self._pairs = np.concatenate([p for p, _ in self.parts])
+            self._blocks = np.concatenate([b for _, b in self.parts])
+
+    @property
+    def pairs(self) -> np.ndarray:
+        if self._pairs is None:
+            self._concatenate()
+        return self._pairs
+
+    @property
+    def blocks(self) -> np.ndarray:
+        if self._blocks is None:
+            self._concatenate()
+        return self._blocks
 
     @property
     def n_nodes(self) -> int:
@@ -114,12 +139,9 @@ class FrictionBuilder:
             self._lr_c.append(float(c))
 
     def build(self) -> FrictionMatrix:
-        if self._pairs:
-            pairs = np.concatenate(self._pairs) if len(self._pairs) > 1 else self._pairs[0]
-            blocks = np.concatenate(self._blocks) if len(self._blocks) > 1 else self._blocks[0]
-        else:
-            pairs = np.zeros((0, 2), np.int64)
-            blocks = np.zeros((0, 3, 3))
+        """The matrix of this step; the pair blocks stay in the parts they were added in (no
+        copy: the PCG reads them part by part, :attr:`FrictionMatrix.pairs` concatenates on use)."""
+        parts = list(zip(self._pairs, self._blocks))
         if self._lr_u:
-            return FrictionMatrix(self.diag, pairs, blocks, np.stack(self._lr_u), np.array(self._lr_c))
-        return FrictionMatrix(self.diag, pairs, blocks)
+            return FrictionMatrix(self.diag, None, None, np.stack(self._lr_u), np.array(self._lr_c), parts=parts)
+        return FrictionMatrix(self.diag, parts=parts)

@@ -43,11 +43,26 @@ from typing import Protocol
 
 import numpy as np
 
+from cellshell._numba import njit
 from cellshell.solver.friction import FrictionBuilder, FrictionMatrix
 from cellshell.solver.pcg import pcg
 
 
 CHATTER_STEPS = 50   # consecutive velocity reversals that count as a period-2 oscillation
+
+
+@njit
+def _dot_norms(a, b):
+    """(a·b, a·a, b·b) of two (N, 3) arrays, in one pass. Not np.vdot / np.linalg.norm: those go
+    through a multithreaded BLAS, whose spinning threads cost 8–23 ms per step on a loaded
+    2-core machine (more than the step itself)."""
+    ab = aa = bb = 0.0
+    for i in range(a.shape[0]):
+        for d in range(3):
+            ab += a[i, d] * b[i, d]
+            aa += a[i, d] * a[i, d]
+            bb += b[i, d] * b[i, d]
+    return ab, aa, bb
 
 
 class Diverged(RuntimeError):
@@ -160,8 +175,8 @@ class Simulation:
     def _check_reversal(self, v: np.ndarray, state: State, vmax: float) -> None:
         """Count consecutive steps whose velocity field reverses; raise after CHATTER_STEPS."""
         if state.v.shape == v.shape:
-            dot = float(np.vdot(v, state.v))
-            self.reversals = self.reversals + 1 if dot < -0.5 * np.linalg.norm(v) * np.linalg.norm(state.v) else 0
+            dot, vv, pp = _dot_norms(v, state.v)
+            self.reversals = self.reversals + 1 if dot < -0.5 * np.sqrt(vv * pp) else 0
         if self.reversals >= CHATTER_STEPS:
             raise Diverged(f"period-2 oscillation: the velocities reversed at every step for {CHATTER_STEPS} "
                            f"steps (max speed {vmax:.3g} µm/s) at t = {state.t:.4g} s; solver.dt = "
