@@ -24,7 +24,9 @@ or k):
    pulls the bead along +x until every node and the bead move slower than ``v_tol`` (after
    ``min_hold``, at most ``hold_time``), or with ``solver.method: quasistatic`` until every node
    force is below ``solver.F_tol`` (:func:`cellshell.experiments.quasistatic.hold`; a hold that
-   reaches ``solver.equilibrium_time`` counts as held). x_c is the bead's displacement along +x from its
+   reaches ``solver.equilibrium_time`` counts as held). During the pulls the substrate contact
+   is anchored in its plane (:func:`substrate_anchor`, ``k_anchor``) and the trap holds the bead
+   across the pull (:func:`trap`, ``k_trap``). x_c is the bead's displacement along +x from its
    adhered position. The stiffness k = ΔF/Δx_c is the least-squares slope of F against x_c over
    the adhered state (F = 0) and the held forces, and E_app = 3k/(8·a_c) (Eq. 3, a_c of the
    adhered state).
