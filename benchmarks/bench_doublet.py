@@ -11,8 +11,7 @@ the same calls :class:`cellshell.contact.term.CellCellContact` and
 Baseline in the same run: every step the same system is also solved by the block-form PCG
 (:func:`cellshell.solver.pcg.pcg_kernel` on the concatenated blocks, the solver before the
 solver form of :mod:`cellshell.solver.pcg`), printed with the ratio and the largest velocity
-difference (rounding). ``--threads N`` evaluates the contact pairs on N numba threads
-(:data:`cellshell.contact.pairs.PARALLEL`). ``--cpu`` times thread CPU instead of wall clock
+difference (rounding). ``--cpu`` times thread CPU instead of wall clock
 (steadier when other jobs share the cores).
 
 Run:  python benchmarks/bench_doublet.py [--vertices 2562] [--settle 1.0] [--steps 300] [--model local]
@@ -40,14 +39,9 @@ def main() -> None:
     ap.add_argument("--F-res", type=float, default=None, help="CG tolerance, nN (default: config)")
     ap.add_argument("--cold", action="store_true", help="start CG from v = 0, not the last v")
     ap.add_argument("--model", default="local", help="contact.model: local | sphere")
-    ap.add_argument("--threads", type=int, default=1, help="numba threads for the contact pairs")
     ap.add_argument("--cpu", action="store_true", help="thread CPU time instead of wall clock")
     args = ap.parse_args()
-    import numba
 
-    import cellshell.contact.pairs as pairs_mod
-    numba.set_num_threads(min(args.threads, numba.config.NUMBA_NUM_THREADS))
-    pairs_mod.PARALLEL = args.threads > 1
     over = [f"mesh.vertices={args.vertices}", f"contact.model={args.model}"]
     if args.F_res is not None:
         over.append(f"solver.F_res={args.F_res}")
@@ -107,7 +101,7 @@ def main() -> None:
     n = args.steps
     A = 0.5 * (contact.contact_area(a) + contact.contact_area(b))
     print(f"contact.model {args.model} (range h = {contact.h:.3f} µm), F_res {1e3 * sim.F_res:g} pN, "
-          f"{'cold' if args.cold else 'warm'} start, {args.threads} thread(s), "
+          f"{'cold' if args.cold else 'warm'} start, 1 thread, "
           f"{'thread CPU' if args.cpu else 'wall clock'}")
     print(f"doublet 2×{args.vertices} vertices after {args.settle:g} s: R_c = {np.sqrt(A / np.pi):.2f} µm, "
           f"{n_pairs / n:.0f} candidate / {n_active / n:.0f} active pairs, {cg / n:.1f} CG iterations, "

@@ -65,8 +65,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-import numba
-from numba import prange
 
 from cellshell._numba import njit
 from cellshell.contact.geometry import MAXV, clip_convex_work, triangles_separated
@@ -166,46 +164,20 @@ def cap_height_max(x, faces, kappa, kappa_min):
 
 
 # ---------------------------------------------------------------- the pair kernel
-# Two passes, so that the expensive one can run on several threads and the results stay those
-# of one serial loop: _eval_pairs (any order, any thread) evaluates each pair into its own row
-# of pair_out and rec; _scatter_pairs then adds the active pairs' forces, areas, normals and
-# friction blocks in pair order, with the arithmetic of a single loop.
+# Two passes: _eval_pairs evaluates each pair into its own row of pair_out and rec (most pairs
+# end there, out of reach); _scatter_pairs then adds the active pairs' forces, areas, normals
+# and friction blocks in pair order.
 R_N, R_T1, R_T2, R_GZ, R_RES = 0, 3, 6, 9, 13     # columns of rec: n, t1, t2, ∇z (α, β), res
 NREC = R_RES + N_RES
-PAIR_CHUNKS = 32                                   # pieces of the pair list for the threads
-#: evaluate the pairs on numba's threads (the results are those of the serial loop). Off by
-#: default: measured on the 2-core machine next to another job, a doublet step took 25 ms with 2
-#: threads against 15 ms with 1 (OpenMP's spinning workers starve the serial parts that follow)
-#: and the same with OMP_WAIT_POLICY=passive; worth trying on an idle machine.
-PARALLEL = False
-
-
-@njit
-def _pair_spheres(x, faces, face_body, kappa, kappa_min, pairs, S, done):
-    """S[f] (:func:`face_sphere_into`) for every face of a pair between different bodies."""
-    for f in range(faces.shape[0]):
-        done[f] = False
-    for p in range(pairs.shape[0]):
-        fa = pairs[p, 0]
-        fb = pairs[p, 1]
-        if face_body[fa] == face_body[fb]:
-            continue
-        if not done[fa]:
-            face_sphere_into(x, faces, fa, kappa, kappa_min, S)
-            done[fa] = True
-        if not done[fb]:
-            face_sphere_into(x, faces, fb, kappa, kappa_min, S)
-            done[fb] = True
 
 
 @njit
 def _eval_pairs(lo, hi, x, faces, face_body, S, pairs, E_body, nu_body, w_mat, h0, kappa_rep, mode,
-                quad, pair_out, rec, kappa, kappa_min, done, lazy):
+                quad, pair_out, rec, kappa, kappa_min, done):
     """Pairs lo..hi−1: pair_out[p] (zero for a pair without contact) and, for an active pair,
     rec[p] = [n, t1, t2, ∇z_α, ∇z_β, res] (the pair frame, the flat triangles' slopes of the local
-    law and the integrals, :mod:`.slots`). Work arrays are its own (one call per thread). lazy:
-    fill the sphere table S on first use of a face (done[f] cleared by the caller), else S holds
-    every pair's faces already (:func:`_pair_spheres`)."""
+    law and the integrals, :mod:`.slots`). The sphere table S is filled on first use of a face
+    (done[f] cleared by the caller)."""
     T1 = np.empty((3, 2))
     T2 = np.empty((3, 2))
     C1 = np.empty((3, 2))
@@ -234,13 +206,12 @@ def _eval_pairs(lo, hi, x, faces, face_body, S, pairs, E_body, nu_body, w_mat, h
         Bb = face_body[fb]
         if A == Bb:
             continue
-        if lazy:
-            if not done[fa]:
-                face_sphere_into(x, faces, fa, kappa, kappa_min, S)
-                done[fa] = True
-            if not done[fb]:
-                face_sphere_into(x, faces, fb, kappa, kappa_min, S)
-                done[fb] = True
+        if not done[fa]:
+            face_sphere_into(x, faces, fa, kappa, kappa_min, S)
+            done[fa] = True
+        if not done[fb]:
+            face_sphere_into(x, faces, fb, kappa, kappa_min, S)
+            done[fb] = True
         dx = S[fb, 0] - S[fa, 0]
         dy = S[fb, 1] - S[fa, 1]
         dz = S[fb, 2] - S[fa, 2]
@@ -319,17 +290,6 @@ def _eval_pairs(lo, hi, x, faces, face_body, S, pairs, E_body, nu_body, w_mat, h
         rec[p, R_GZ + 3] = gby
         for k in range(N_RES):
             rec[p, R_RES + k] = res[k]
-
-
-@njit(parallel=True)
-def _eval_pairs_threads(nchunk, x, faces, face_body, S, pairs, E_body, nu_body, w_mat, h0, kappa_rep,
-                        mode, quad, pair_out, rec, kappa, kappa_min, done):
-    """:func:`_eval_pairs` over nchunk pieces of the pair list on numba's threads (S filled
-    beforehand, :func:`_pair_spheres`)."""
-    P = pairs.shape[0]
-    for c in prange(nchunk):
-        _eval_pairs(c * P // nchunk, (c + 1) * P // nchunk, x, faces, face_body, S, pairs, E_body,
-                    nu_body, w_mat, h0, kappa_rep, mode, quad, pair_out, rec, kappa, kappa_min, done, False)
 
 
 @njit
@@ -485,7 +445,6 @@ def cell_contact(x, faces, face_body, kappa_face, pairs, E_body, nu_body, w, h0,
     paper's 7-point rule, see the module docstring); dt_stiff s: time step of the linearly
     implicit contact stiffness (local law only; 0 = explicit); kappa_rep 1/µm: curvature floor
     of the local law's repulsion (0 = kappa_min); buffers: a :class:`PairBuffers` to reuse.
-    With :data:`PARALLEL` the pairs are evaluated on numba's threads (the same results).
     Adds into F (N, 3) nN, node_area (N,) µm², node_normal (N, 3) µm² (area-weighted, towards the
     other body, not normalised) and fric (a FrictionBuilder; pair blocks nN·s/µm) when given.
     """
@@ -515,12 +474,8 @@ def cell_contact(x, faces, face_body, kappa_face, pairs, E_body, nu_body, w, h0,
     mode = md_mode_code(md_mode)
     args = (x, faces, face_body, S, pairs, E_body, nu_body, w_mat, float(h0), float(kappa_rep), mode,
             quadrature_code(quadrature), out, rec, kappa_face, float(kappa_min), done)
-    if PARALLEL and P >= 2 * PAIR_CHUNKS and numba.get_num_threads() > 1:
-        _pair_spheres(x, faces, face_body, kappa_face, float(kappa_min), pairs, S, done)
-        _eval_pairs_threads(PAIR_CHUNKS, *args)
-    else:
-        done[:] = False
-        _eval_pairs(0, P, *args, True)
+    done[:] = False
+    _eval_pairs(0, P, *args)
     fr_pairs, fr_blocks, state, active = _scatter_pairs(faces, pairs, out, rec, float(lambda_n), float(lambda_t),
                                                         mode, float(dt_stiff), F, node_area, node_normal)
     if fric is not None and len(fr_pairs):
