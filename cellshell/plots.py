@@ -232,7 +232,7 @@ def plot_compress(run_dir: str | Path, out: str | Path | None = None) -> list[Pa
     """Fig. S5 from ``run_dir/equilibria.parquet`` (``cellshell run compress``)."""
     import pandas as pd
 
-    from cellshell.experiments.compress import fit_power_law
+    from cellshell.experiments.compress import fit_indentation_law, fit_power_law
 
     run_dir = Path(run_dir)
     path = run_dir / "equilibria.parquet"
@@ -255,6 +255,11 @@ def plot_compress(run_dir: str | Path, out: str | Path | None = None) -> list[Pa
         m = F >= 0
         c32 = np.linalg.lstsq(np.column_stack([e[m] ** 1.5, np.ones(m.sum())]), F[m], rcond=None)[0]
         ax.plot(es, c32[0] * es**1.5 + c32[1], "--", color="C1", label="Hertz, n = 3/2")
+    n_i, c_i, e0 = fit_indentation_law(F, e)
+    if np.isfinite(n_i):
+        es = np.linspace(e0, e.max(), 100)
+        ax.plot(es, c_i * (es - e0) ** n_i, "-.", color="C2",
+                label=f"fit F = c(ε − ε_0)^n, n = {n_i:.2f}, ε_0 = {e0:.3f}")
     ax.axhline(0.0, color="0.6", lw=0.8)
     ax.set_xlabel("strain ε = (2R − Δz)/(2R)")
     ax.set_ylabel("plate force F (nN)")
@@ -434,12 +439,16 @@ def plot_spread_K(sweep_dir: str | Path, out: str | Path | None = None) -> list[
 def spread_mesh_data(sweep_dir: str | Path):
     """Fig. S8 numbers: per N_v, the mean and SD of R_c (µm) and R_c_rel = R_c/R_c,ref with
     R_c,ref the mean R_c at the largest N_v that finished (the paper: 40962 vertices); columns
-    N_v, n, R_c, R_c_sd, R_c_rel, R_c_rel_sd, and the reference N_v in ``attrs["N_ref"]``."""
+    N_v, n, R_c, R_c_sd, R_c_rel, R_c_rel_sd (and the same for the apparent R_c_app where the
+    sweep has it), and the reference N_v in ``attrs["N_ref"]``."""
     sweep_dir = Path(sweep_dir)
     df, units = _sweep_rows(sweep_dir, "spread", "spread-mesh", "configs/sweep_spread_mesh.yaml",
                             ("mesh.vertices", "R_c"))
     k = _factor(units, "R_c", "um", "um")
-    out = _by_value(df["mesh.vertices"].to_numpy(float), {"R_c": df["R_c"].to_numpy(float) * k})
+    ys = {"R_c": df["R_c"].to_numpy(float) * k}
+    if "R_c_app" in df:
+        ys["R_c_app"] = df["R_c_app"].to_numpy(float) * _factor(units, "R_c_app", "um", "um")
+    out = _by_value(df["mesh.vertices"].to_numpy(float), ys)
     if len(out) < 2:
         raise SweepError(f"{sweep_dir}: finished points at one mesh size only (N_v = {out.x[0]:.0f}); "
                          "plot spread-mesh reads a sweep over mesh.vertices (configs/sweep_spread_mesh.yaml)")
@@ -449,6 +458,9 @@ def spread_mesh_data(sweep_dir: str | Path):
                          "nothing to divide by")
     out["R_c_rel"] = out.R_c / ref
     out["R_c_rel_sd"] = out.R_c_sd / ref
+    if "R_c_app" in out:
+        out["R_c_app_rel"] = out.R_c_app / out.R_c_app.iloc[-1]
+        out["R_c_app_rel_sd"] = out.R_c_app_sd / out.R_c_app.iloc[-1]
     out = out.rename(columns={"x": "N_v"})
     out["N_v"] = out.N_v.astype(int)
     out.attrs.update(df.attrs)
@@ -468,7 +480,10 @@ def plot_spread_mesh(sweep_dir: str | Path, out: str | Path | None = None) -> li
     for n in (2562, 10242):
         ax.axvline(n, color="C1", ls=":", lw=1)
     ax.errorbar(d.N_v, d.R_c_rel, yerr=d.R_c_rel_sd, fmt="o-", color="k", capsize=3,
-                label="R_c (sweep)")
+                label="R_c (nodes in contact)")
+    if "R_c_app_rel" in d and np.isfinite(d.R_c_app_rel).all():
+        ax.errorbar(d.N_v, d.R_c_app_rel, yerr=d.R_c_app_rel_sd, fmt="s--", color="C0", capsize=3,
+                    label="R_c_app (apparent contact line)")
     ax.plot([], [], color="C1", ls=":", label="meshes of the paper (2562, 10242)")
     ax.set_xscale("log")
     ax.set_xlabel("N_v (vertices; 2N_v − 4 triangles)")
@@ -516,7 +531,8 @@ def interfacial_data(sweep_dir: str | Path):
 def plot_interfacial(sweep_dir: str | Path, out: str | Path | None = None) -> list[Path]:
     """Fig. S9 / Table S5 from an ``adhere`` grid over ``contact.w`` and ``contact.gamma_cc``:
     A_c/(4πR²) against w_cc/γ, one line per γ_cc/γ, the fitted plane a0 + a1·γ_cc/γ + a2·w_cc/γ
-    dashed, and the fit ± SE beside the paper's Table S5."""
+    dashed, one face of the liquid doublet (truncated spheres, cos θ = 1 − w/(2γ)) dotted, and
+    the fit ± SE beside the paper's Table S5."""
     sweep_dir = Path(sweep_dir)
     rows, fit = interfacial_data(sweep_dir)
     plt = _pyplot()
@@ -530,9 +546,14 @@ def plot_interfacial(sweep_dir: str | Path, out: str | Path | None = None) -> li
         ax.plot(r.x, r.y, "o-", color=col, ms=4, label=f"γ_cc/γ = {g:.3g}")
         ax.plot(xs, fit["a0"] + fit["a1"] * g + fit["a2"] * xs, "--", color=col, lw=0.9)
     ax.plot([], [], "--", color="0.4", lw=0.9, label="fitted plane")
+    gamma, R = _one(rows.gamma), _one(rows.R)
+    if gamma is not None and R is not None:        # one face of a liquid doublet, γ_cc = γ
+        from cellshell.theory import R_c_truncated_spheres
+        xl = xs[(xs > 0) & (xs < 2.0)]
+        yl = [np.pi * R_c_truncated_spheres(R, x * gamma, gamma) ** 2 / (4 * np.pi * R * R) for x in xl]
+        ax.plot(xl, yl, ":", color="0.3", lw=1.2, label="liquid doublet, γ_cc = γ\n(Young–Dupré)")
     ax.set_xlabel("w_cc/γ")
     ax.set_ylabel("A_c/(4πR²)")
-    gamma, R = _one(rows.gamma), _one(rows.R)
     where = (f"γ = {gamma:g} nN/µm" if gamma is not None else "γ of each point") + ", " + \
         (f"R = {R:g} µm" if R is not None else "R of each point")
     ax.set_title(f"Fig. S9: A_c/(4πR²) ≈ a0 + a1·γ_cc/γ + a2·w_cc/γ ({where})", fontsize=9)

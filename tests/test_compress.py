@@ -7,7 +7,7 @@ import pytest
 
 from cellshell.config import ConfigError, config_from_dict, load_config
 from cellshell.experiments import run_experiment
-from cellshell.experiments.compress import deformation_speed, fit_exponent
+from cellshell.experiments.compress import deformation_speed, fit_exponent, fit_indentation_law
 from cellshell.theory import hinge_bending_modulus, reissner_stiffness
 
 # a bare elastic shell (γ = 0, K = 0, w = 0; R = 6 µm, t_c = 1 µm, so t_c/R = 1/6) with a stiff
@@ -135,6 +135,17 @@ def test_fit_exponent_recovers_known_powers():
     assert fit_exponent(2.0 * e**1.5, e) == pytest.approx(1.5, abs=1e-3)
     assert fit_exponent(3.0 * e**3 - 0.01, e) == pytest.approx(3.0, abs=1e-3)   # adhesion offset F_0
     assert np.isnan(fit_exponent([1.0, 2.0], [0.1, 0.2]))
+
+
+@pytest.mark.parametrize("n, e0", [(1.5, 0.2), (3.0, 0.05), (1.0, 0.3)])
+def test_fit_indentation_law_recovers_exponent_and_origin(n, e0):
+    e = e0 + np.array([0.0, 0.01, 0.02, 0.04, 0.08, 0.15])
+    F = 2.0 * (e - e0) ** n
+    got_n, c, got_e0 = fit_indentation_law(np.r_[-0.5, F], np.r_[e0 - 0.02, e])   # a tensile point is left out
+    assert got_n == pytest.approx(n, rel=1e-3)
+    assert c == pytest.approx(2.0, rel=1e-2)
+    assert got_e0 == pytest.approx(e0, abs=1e-4)
+    assert np.isnan(fit_indentation_law([0.0, 1.0, 2.0], [0.1, 0.2, 0.3])[0])
 
 
 def test_rigid_motion_is_not_deformation():

@@ -20,8 +20,10 @@ the law's range) ends the rotation as ``not_reached``. At each equilibrium: the 
 
 Outputs: the table ``equilibria`` (rotation, F, gap, strain, both plates' contact areas A_top,
 A_bottom and z forces on the cell Fz_top, Fz_bottom, steady, t) and, over
-the rotations, ``forces``, ``gap_mean``, ``gap_sd``, ``strain_mean`` and ``exponent``: n of F = c·εⁿ + F_0
-fitted over the compressive forces (F ≥ 0; F_0 takes the adhesion; Hertz n = 3/2, Fig. S5).
+the rotations, ``forces``, ``gap_mean``, ``gap_sd``, ``strain_mean``, ``exponent``: n of F = c·εⁿ + F_0
+fitted over the compressive forces (F ≥ 0; F_0 takes the adhesion; Hertz n = 3/2, Fig. S5), and
+``exponent_indent``: n of F = c·(ε − ε_0)ⁿ, the indentation counted from the adhered state
+(:func:`fit_indentation_law`).
 Thin-shell point-load theory for the small-load limit: :func:`cellshell.theory.reissner_stiffness`.
 """
 
@@ -44,7 +46,7 @@ from cellshell.model import make_cell
 from cellshell.solver.integrate import Simulation, State
 
 UNITS = {"forces": "nN", "F": "nN", "gap": "um", "gap_mean": "um", "gap_sd": "um", "strain": "1",
-         "strain_mean": "1", "exponent": "1", "A_top": "um^2", "A_bottom": "um^2", "steady": "1",
+         "strain_mean": "1", "exponent": "1", "exponent_indent": "1", "A_top": "um^2", "A_bottom": "um^2", "steady": "1",
          "rotation": "1", "t": "s", "Fz_top": "nN", "Fz_bottom": "nN", "steps": "1", "wall_s": "s", "h": "um"}
 
 
@@ -76,7 +78,7 @@ def compress_one(cfg, seed, started, series=None):
     s = cfg.solver
     quasistatic = s.method == "quasistatic"
     if quasistatic:
-        for_equilibria(sim, s.F_tol)
+        for_equilibria(sim, s)
 
     def separated(st: State) -> bool:
         z = st.x[:cell.n, 2]
@@ -163,6 +165,37 @@ def fit_exponent(F, strain) -> float:
     return fit_power_law(F, strain)[0]
 
 
+def fit_indentation_law(F, strain) -> tuple[float, float, float]:
+    """(n, c, ε_0) of F = c·(ε − ε_0)ⁿ fitted to the compressive branch (F ≥ 0) by least squares:
+    the second reading of Fig. S5's "F ~ δ^{3/2} around F = 0", with the indentation δ = 2R·(ε − ε_0)
+    counted from the adhered state at zero load rather than from first touch (ε_0 < the smallest
+    strain under a positive force; c linear, (n, ε_0) by Nelder–Mead from a scan). NaNs with fewer
+    than four such forces."""
+    from scipy.optimize import minimize
+
+    F, e = np.asarray(F, float), np.asarray(strain, float)
+    m = (F >= 0) & np.isfinite(e)
+    if m.sum() < 4 or not (F[m] > 0).any():
+        return float("nan"), float("nan"), float("nan")
+    F, e = F[m], e[m]
+    top = e[F > 0].min()
+    span = e.max() - e.min()
+
+    def residual(p):
+        n, e0 = p
+        if e0 >= top or n <= 0.1:
+            return np.inf
+        d = np.clip(e - e0, 0.0, None) ** n
+        c = float(d @ F / (d @ d))
+        return float(((c * d - F) ** 2).sum())
+
+    starts = [(n, top - f * span) for n in (1.0, 1.5, 2.0, 3.0) for f in (0.05, 0.2, 0.5, 1.0)]
+    best = min(starts, key=residual)
+    n, e0 = minimize(residual, best, method="Nelder-Mead", options={"xatol": 1e-6, "fatol": 1e-12}).x
+    d = np.clip(e - e0, 0.0, None) ** n
+    return float(n), float(d @ F / (d @ d)), float(e0)
+
+
 def run(cfg, out: Path | None = None, vtk: bool = False) -> ExperimentResult:
     started = time.perf_counter()
     cp = cfg.compress
@@ -196,6 +229,7 @@ def run(cfg, out: Path | None = None, vtk: bool = False) -> ExperimentResult:
     gap_sd = [float(g.get_group(f).gap.std(ddof=1)) if len(g.get_group(f)) > 1 else 0.0 for f in forces]
     strain_mean = [float(g.get_group(f).strain.mean()) for f in forces]
     values = {"forces": forces, "gap_mean": gap_mean, "gap_sd": gap_sd, "strain_mean": strain_mean,
-              "exponent": fit_exponent(forces, strain_mean), "h": h, "steps": steps,
+              "exponent": fit_exponent(forces, strain_mean),
+              "exponent_indent": fit_indentation_law(forces, strain_mean)[0], "h": h, "steps": steps,
               "wall_s": time.perf_counter() - started}
     return ExperimentResult(status, values, tables={"equilibria": table}, units=UNITS, message=message)
