@@ -4,9 +4,10 @@
 
 Runs the same point three ways in this process: forward Euler at the config's Δt (the
 baseline, the paper's protocol), the linearly implicit step at that Δt, and the implicit step
-with the adaptive Δt (solver.adaptive, default dx_tol). Prints P_c, steps, wall time, ms per
+with the adaptive Δt (solver.adaptive, default dx_tol), and quasi-static (solver.method: held
+pressures relaxed to equilibria, P_c bracketed to 1 %). Prints P_c, steps, wall time, ms per
 step, and each run's speed-up and P_c difference against the baseline. Targets (issue 13):
-≤ 10 s for a dynamic point.
+≤ 10 s for a dynamic point, ≤ 3 s quasi-static.
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ VARIANTS = {
     "explicit, fixed dt (baseline)": ["solver.scheme=explicit", "solver.adaptive=false"],
     "implicit, fixed dt": ["solver.scheme=implicit", "solver.adaptive=false"],
     "implicit, adaptive dt": ["solver.scheme=implicit", "solver.adaptive=true"],
+    "quasi-static": ["solver.scheme=implicit", "solver.method=quasistatic"],
 }
 
 

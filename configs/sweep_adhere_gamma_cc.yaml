@@ -7,6 +7,8 @@ experiment: adhere
 base: adhere.yaml                  # Table 1 + Table S3, 2562 vertices
 set:
   solver.adaptive: true            # Δt from the error estimate (README, "Solvers")
+  solver.method: quasistatic       # adhesion on to the equilibrium contact: the steady-contact
+                                   # rule can end on a contact that then recedes (docs/validation.md)
   cell.gamma: 1.0                  # nN/µm (Fig. S9)
   adhere.window: 5.0               # s: the local law's front has no plateaus
 axes:

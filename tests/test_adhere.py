@@ -43,6 +43,21 @@ def test_doublet_adheres_symmetrically_and_contact_grows_with_w():
     assert strong.values["R_c"] > weak.values["R_c"]
 
 
+@pytest.mark.slow
+def test_quasistatic_adhesion_ends_at_the_equilibrium_that_long_dynamics_reach():
+    """Table 1 doublet, w = 0.5 nN/µm (642 vertices), whose contact recedes by 17 % from 40 s on,
+    after the steady-contact rule ended at 30 s (docs/validation.md): the quasi-static phase goes
+    on to an equilibrium (every node force below F_tol) and finds the contact that dynamics reach
+    after 80 s, within 1 %."""
+    base = ["solver.adaptive=true", "adhere.max_time=200"]
+    qs, long = Parallel(n_jobs=2)(delayed(run_experiment)("adhere", load_config("configs/adhere_quick.yaml", base + o))
+                                  for o in (["solver.method=quasistatic", "solver.equilibrium_time=150"],
+                                            ["adhere.steady_rate=1e-12", "adhere.max_time=80"]))
+    assert qs.status.value == "ok", qs.summary()
+    assert qs.values["F_max"] < 1e-4
+    assert abs(qs.values["A_c"] / long.values["A_c"] - 1) < 0.01, (qs.values["A_c"], long.values["A_c"])
+
+
 def test_doublet_without_adhesion_does_not_stick():
     cfg = load_config("configs/adhere_quick.yaml", ["contact.w=0", "adhere.max_time=1"])
     res = run_experiment("adhere", cfg)

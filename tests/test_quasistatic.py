@@ -3,13 +3,16 @@ theory and against slow dynamic ramps (642 vertices; the liquid drop at 2562).""
 
 import math
 
+import numpy as np
 import pytest
 from joblib import Parallel, delayed
 
 from cellshell.config import ConfigError, load_config
 from cellshell.experiments import run_experiment
 from cellshell.experiments.base import Status
-from cellshell.experiments.quasistatic import HELD, LOST, UNDECIDED, Hold, critical_load
+from cellshell.experiments.protocol import ProtocolEnd
+from cellshell.experiments.quasistatic import HELD, LOST, UNDECIDED, Hold, Settled, critical_load, predict
+from cellshell.solver.integrate import State
 from cellshell.theory import P_c_liquid_drop
 
 QS = ["solver.method=quasistatic"]
@@ -59,6 +62,53 @@ def test_critical_load_reports_the_limit_and_a_failed_hold():
     trial, _ = _trial(50.0, fail_at=0.5)
     lo, hi, _, status, _ = critical_load(trial, None, 0.25, 10.0, 0.01)
     assert status == Status.diverged and lo.load == 0.25
+
+
+def test_predict_extrapolates_the_held_branch_linearly_in_the_load():
+    """The continuation predictor: a branch x(L) linear in the load is predicted exactly from
+    its two nearest held loads below, whatever loads lie above or were lost; one held load gives
+    its own state, none the fallback."""
+    x = lambda L: np.array([[1.0 + 2.0 * L, -L, 0.5]])
+    held = [Hold(L, HELD, State(x(L), np.zeros((1, 3)), t=L), _End()) for L in (0.1, 0.3, 0.4, 0.9)]
+    got = predict(held, 0.6, None)
+    assert np.allclose(got.x, x(0.6)) and got.t == 0.4          # from the held 0.3 and 0.4, not 0.9
+    assert predict(held[:1], 0.2, None).x is held[0].state.x
+    start = State(x(0.0), np.zeros((1, 3)))
+    assert predict(held, 0.05, start) is start
+
+
+def test_critical_load_starts_each_hold_from_the_predictor():
+    """Every trial after the second held load starts from the predicted state, not from the last
+    held one."""
+    starts = []
+
+    def trial(load, st):
+        starts.append((load, st))
+        x = np.array([[load, 0.0, 0.0]])
+        return Hold(load, LOST if load > 0.62 else HELD, State(x, np.zeros((1, 3))), _End())
+
+    start = State(np.zeros((1, 3)), np.zeros((1, 3)))
+    critical_load(trial, start, 0.25, 10.0, 0.01)
+    assert starts[0][1] is start
+    for load, st in starts[2:]:
+        assert st.x[0, 0] == pytest.approx(load)               # the linear branch x = load, predicted
+
+
+def test_settled_waits_for_a_steady_contact_then_for_the_equilibrium_or_the_cap():
+    """A quasi-static adhesion phase ends at the first equilibrium (F_max < F_tol) after the
+    contact was first steady, or max_time after that, never before it was steady; a phase cut by
+    its time cap after a steady report counts as settled."""
+    steady = lambda st: Status.ok if st.t >= 2.0 else None
+    at = lambda t, F: State(np.zeros((1, 3)), np.zeros((1, 3)), t=t, F_max=F)
+    stop = Settled(steady, 1e-4, 10.0)
+    assert stop(at(1.0, 1e-6)) is None                          # an equilibrium, but not steady yet
+    capped = ProtocolEnd(at(1.5, 1e-3), Status.not_reached, "cap", 0.0)
+    assert stop.finish(capped).status == Status.not_reached      # never steady: not settled
+    assert stop(at(2.5, 1e-3)) is None and stop(at(12.0, 1e-3)) is None
+    assert stop(at(12.6, 1e-3)) == Status.ok                    # the cap after the first steady report
+    assert stop.finish(capped).status == Status.ok
+    stop = Settled(steady, 1e-4, 10.0)
+    assert stop(at(3.0, 1e-3)) is None and stop(at(3.1, 5e-5)) == Status.ok
 
 
 def _values(path, overrides):

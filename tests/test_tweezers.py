@@ -194,11 +194,24 @@ def test_calibration_run_reaches_its_target_contact_radius():
     assert res.values["w_cb"] == pytest.approx(cal.w_cb.iloc[-1])
 
 
-def test_quasistatic_pulls_reach_the_dynamic_equilibria(quick):
-    """Held to F_max < F_tol instead of a speed, the pulls give the same x_c and E_app (1 %)."""
-    cfg, res = quick
-    qs = run_experiment("tweezers", load_config(QUICK, ["solver.method=quasistatic"]))
-    assert qs.status == Status.ok, qs.message
-    assert qs.tables["pulls"].steady.all()
-    assert np.allclose(qs.tables["pulls"].x_c, res.tables["pulls"].x_c, rtol=0.01, atol=1e-4)
-    assert qs.values["E_app"] == pytest.approx(res.values["E_app"], rel=0.01)
+def test_quasistatic_pulls_reach_the_dynamic_equilibria():
+    """From the same adhered bead (prepared quasi-statically: spreading and bead adhesion on to
+    their equilibria), the forces held to F_max < F_tol give the x_c of the forces held to a
+    speed, within 1 %; and the quasi-static run as a whole returns ok."""
+    qs_cfg = load_config(QUICK, ["solver.method=quasistatic"])
+    dyn_cfg = load_config(QUICK)
+    started = time.perf_counter()
+    sp, st, msg = T.spread_on_patch(qs_cfg, 0, started)
+    assert sp is not None, msg
+    rows = {}
+    for name, cfg in (("qs", qs_cfg), ("dynamic", dyn_cfg)):
+        ad, st, msg = T.adhere_bead(qs_cfg, copy.deepcopy(sp), qs_cfg.tweezers.w_cb, started)
+        assert ad is not None, msg
+        rows[name], status, msg, _ = T.pull(cfg, ad, started)
+        assert status == Status.ok, msg
+    x_qs, x_dyn = (np.array([r[1] for r in rows[n]]) for n in ("qs", "dynamic"))
+    assert all(r[5] for r in rows["qs"])                          # every force steady
+    assert np.allclose(x_qs, x_dyn, rtol=0.01, atol=1e-4), (x_qs, x_dyn)
+    res = run_experiment("tweezers", qs_cfg)
+    assert res.status == Status.ok, res.message
+    assert res.tables["pulls"].steady.all()

@@ -6,10 +6,12 @@ their surfaces are ``adhere.gap`` < h0 apart (Supporting Material DPA step 1, fo
 Steady contact: every 0.1 s the contact area A_c (mean of the two cells' sums of nodal contact
 areas) is sampled; the contact is steady once t ≥ ``adhere.min_time`` and the relative change
 over the last ``adhere.window`` seconds, |ΔA_c|/(A_c·Δt), is below ``adhere.steady_rate`` (1/s).
+With ``solver.method: quasistatic`` the phase goes on from there to the equilibrium contact
+(:class:`cellshell.experiments.quasistatic.Settled`).
 A doublet that has not settled by ``adhere.max_time`` ends ``not_reached``; one that never
 touches has A_c = 0 and ends ``not_reached`` too. Reported: A_c (µm²), R_c = √(A_c/π) (µm),
-both cells' areas, steps, wall time, the range h (µm) of the contact law, and the apparent
-contact of the free surfaces: R_c_app (µm) and the contact angle theta_app (degrees), where
+both cells' areas, the largest node force F_max (nN) at the end, steps, wall time, the range h
+(µm) of the contact law, and the apparent contact of the free surfaces: R_c_app (µm) and the contact angle theta_app (degrees), where
 spheres fitted to each cell's nodes further than 2h from the contact plane cut it
 (:func:`cellshell.experiments.measure.apparent_contact`; the truncated-sphere limit describes
 these). The contact region of R_c is that of the contact model (``contact.model``): for the
@@ -31,11 +33,12 @@ from cellshell.contact.term import CellCellContact
 from cellshell.experiments.base import ExperimentResult, Status
 from cellshell.experiments.measure import apparent_contact
 from cellshell.experiments.protocol import run_protocol
+from cellshell.experiments.quasistatic import phase_end, phase_stop
 from cellshell.model import make_cell
 from cellshell.solver.integrate import Simulation, State
 
 UNITS = {"A_c": "um^2", "A_c_A": "um^2", "A_c_B": "um^2", "R_c": "um", "R_c_app": "um", "theta_app": "deg", "h": "um",
-         "steps": "1", "wall_s": "s", "sim_time": "s", "t": "s"}
+         "F_max": "nN", "steps": "1", "wall_s": "s", "sim_time": "s", "t": "s"}
 SAMPLE_EVERY = 0.1   # s
 
 
@@ -111,11 +114,13 @@ def adhere(cfg, out: Path | None = None, vtk: bool = False, name: str = "doublet
         series = VTKSeries(Path(out) / "vtk", name)
     faces = np.concatenate([a.ref.faces, b.ref.faces + a.n])
     body = np.repeat([0, 1], [a.n, b.n])
-    end = run_protocol(sim, State(x, np.zeros_like(x)), steady,
+    stop = phase_stop(sim, steady, cfg.solver)    # quasi-static: on to the equilibrium contact
+    end = run_protocol(sim, State(x, np.zeros_like(x)), stop,
                        max_time=min(cfg.adhere.max_time, cfg.solver.max_time), vtk=series,
                        vtk_every=cfg.output.vtk_every, faces=faces,
                        point_data=lambda st: {"velocity": st.v, "contact_area": contact.node_area, "cell_id": body},
                        progress="adhere", describe=steady.describe, started=started)
+    end = phase_end(stop, end)
     return (a, b), contact, end, steady
 
 
@@ -127,7 +132,7 @@ def run(cfg, out: Path | None = None, vtk: bool = False) -> ExperimentResult:
     if status == Status.ok and A <= 0:
         status, message = Status.not_reached, "the cells never touched"
     values = {"A_c": A, "A_c_A": A_a, "A_c_B": A_b, "R_c": float(np.sqrt(A / np.pi)),
-              "R_c_app": float("nan"), "theta_app": float("nan"), "h": contact.h,
+              "R_c_app": float("nan"), "theta_app": float("nan"), "h": contact.h, "F_max": end.state.F_max,
               "steps": end.state.step, "sim_time": end.state.t, "wall_s": end.wall_s}
     if A > 0 and np.all(np.isfinite(end.state.x)):
         try:

@@ -185,7 +185,7 @@ def pulloff_quasistatic(cfg, out: Path | None = None, vtk: bool = False) -> Expe
     st0 = end.state
     axis = _axis(a, b, st0.x)
     pull = PullForce(a, b, axis, None)
-    sim = for_equilibria(_pull_simulation([*doublet_terms(cfg, a, b, contact), pull], cfg, end.wall_s), s.F_tol)
+    sim = for_equilibria(_pull_simulation([*doublet_terms(cfg, a, b, contact), pull], cfg, end.wall_s), s)
     area = lambda: _contact_area(contact, a, b)
     rows = []
 
@@ -251,7 +251,7 @@ def contact_radius(cfg, out: Path | None = None, vtk: bool = False) -> Experimen
         kw = dict(progress=f"dpa F={F:g}", vtk=series, vtk_every=cfg.output.vtk_every, faces=faces,
                   point_data=lambda st: {"velocity": st.v, "contact_area": contact.node_area})
         if quasistatic:             # hold to equilibrium (or loss) instead of for dpa.hold_time
-            outcome, e = hold(for_equilibria(sim, cfg.solver.F_tol), st0, lost, cfg.solver.F_tol,
+            outcome, e = hold(for_equilibria(sim, cfg.solver), st0, lost, cfg.solver.F_tol,
                               cfg.solver.equilibrium_time, **kw)
         else:
             e = run_protocol(sim, st0, lambda st: Status.ok if lost(st) else None,

@@ -133,7 +133,7 @@ def run_quasistatic(cfg, out: Path | None = None, vtk: bool = False) -> Experime
     started = time.perf_counter()
     cell, pip, x = setup(cfg)
     s, ma = cfg.solver, cfg.ma
-    sim = for_equilibria(Simulation.from_config([cell, pip], s, wall_start=started), s.F_tol)
+    sim = for_equilibria(Simulation.from_config([cell, pip], s, wall_start=started), s, inexact=True)
     R_p = ma.R_p
     L_p = lambda st: pip.aspirated_length(st.x, ma.L_p_from)
 

@@ -32,6 +32,7 @@ from cellshell.experiments.adhere import SteadyContact
 from cellshell.experiments.base import ExperimentResult, Status
 from cellshell.experiments.measure import apparent_contact_plane
 from cellshell.experiments.protocol import run_protocol
+from cellshell.experiments.quasistatic import phase_end, phase_stop
 from cellshell.model import make_cell
 from cellshell.solver.integrate import Simulation, State
 
@@ -55,16 +56,20 @@ def spread_phase(cfg, cell, x, plane: Plane, steady_cfg, started, series=None,
                  progress: str = "spread"):
     """Spread ``cell`` from x on the rigid ``plane`` until its contact area is steady
     (``steady_cfg``: min_time, steady_rate, window, max_time of a ``spread`` or ``tweezers``
-    section). Returns (PlaneContact term, ProtocolEnd, SteadyContact)."""
+    section) or, with ``solver.method: quasistatic``, on to the equilibrium contact
+    (:class:`cellshell.experiments.quasistatic.Settled`). Returns (PlaneContact term, ProtocolEnd,
+    SteadyContact)."""
     pc = PlaneContact([cell], plane, cfg.contact.E_cc, cfg.contact.nu_cc)
     sim = Simulation.from_config([cell, pc], cfg.solver, wall_start=started)
     steady = SteadyContact(lambda: (pc.contact_area(),), steady_cfg.min_time, steady_cfg.steady_rate,
                            steady_cfg.window)
-    end = run_protocol(sim, State(x, np.zeros_like(x)), steady,
+    stop = phase_stop(sim, steady, cfg.solver)    # quasi-static: on to the equilibrium contact
+    end = run_protocol(sim, State(x, np.zeros_like(x)), stop,
                        max_time=min(steady_cfg.max_time, cfg.solver.max_time), vtk=series,
                        vtk_every=cfg.output.vtk_every, faces=cell.ref.faces,
                        point_data=lambda st: {"velocity": st.v, "contact_area": pc.node_area},
                        progress=progress, describe=steady.describe, started=started)
+    end = phase_end(stop, end)
     return pc, end, steady
 
 

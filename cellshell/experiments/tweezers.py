@@ -55,7 +55,7 @@ from cellshell.contact.term import BeadContact, PlaneContact, bead_law, plane_la
 from cellshell.experiments.adhere import SteadyContact
 from cellshell.experiments.base import ExperimentResult, Status
 from cellshell.experiments.protocol import run_protocol
-from cellshell.experiments.quasistatic import LOST, for_equilibria, hold
+from cellshell.experiments.quasistatic import LOST, for_equilibria, hold, phase_end, phase_stop
 from cellshell.experiments.spread import spread_phase
 from cellshell.model import make_cell
 from cellshell.solver.integrate import Simulation, State
@@ -146,7 +146,8 @@ def bead_start(x: np.ndarray, R_b: float, gap: float) -> np.ndarray:
 
 
 def adhere_bead(cfg, sp: Spread, w_cb: float, started, k: int = 0) -> tuple[Adhered | None, Status, str]:
-    """Phase 3: the bead adheres (adhesion w_cb nN/µm) to the spread cell until A_b is steady."""
+    """Phase 3: the bead adheres (adhesion w_cb nN/µm) to the spread cell until A_b is steady
+    (quasi-static: on to the equilibrium, :func:`cellshell.experiments.quasistatic.phase_stop`)."""
     tw, cell = cfg.tweezers, sp.cell
     x = np.vstack([sp.x, bead_start(sp.x, tw.R_b, tw.gap)[None, :]])
     kw, _ = bead_law(cfg.contact, cell, w_cb)
@@ -156,9 +157,11 @@ def adhere_bead(cfg, sp: Spread, w_cb: float, started, k: int = 0) -> tuple[Adhe
     substrate = PlaneContact([cell], sp.plane, cfg.contact.E_cc, cfg.contact.nu_cc)
     sim = Simulation.from_config([cell, substrate, bead], cfg.solver, wall_start=started)
     steady = SteadyContact(lambda: (bead.contact_area(),), tw.min_time, tw.steady_rate, tw.window)
-    end = run_protocol(sim, State(x, np.zeros_like(x)), steady, max_time=min(tw.max_time, cfg.solver.max_time),
+    stop = phase_stop(sim, steady, cfg.solver)    # quasi-static: on to the equilibrium contact
+    end = run_protocol(sim, State(x, np.zeros_like(x)), stop, max_time=min(tw.max_time, cfg.solver.max_time),
                        progress=f"tweezers {k}: bead, w_cb = {w_cb:.4g} nN/µm", describe=steady.describe,
                        started=started)
+    end = phase_end(stop, end)
     if end.status != Status.ok:
         return None, end.status, f"bead adhesion (w_cb = {w_cb:.4g} nN/µm): {end.message or 'contact not steady'}"
     return Adhered(sim, end.state, bead, substrate, contact_radius(bead)), Status.ok, ""
@@ -260,7 +263,7 @@ def pull(cfg, ad: Adhered, started, k: int = 0, series=None):
     s = cfg.solver
     quasistatic = s.method == "quasistatic"
     if quasistatic:
-        for_equilibria(ad.sim, s.F_tol)
+        for_equilibria(ad.sim, s)
     for F in tw.forces:
         ad.bead.load = float(F) * PULL
         t_start, step0 = state.t, state.step

@@ -101,7 +101,8 @@ class State:
 @dataclass
 class Simulation:
     """Force terms + solver settings. dt s (the next step's size), scheme "explicit" |
-    "implicit", F_res nN, v_max µm/s, wall_timeout s (or None), counted from ``wall_start`` (a
+    "implicit", F_res nN (the CG tolerance; with F_res_rel > 0 it is max(F_res, F_res_rel·F_max) in
+    each step, F_max the largest node force: loose while far from an equilibrium), v_max µm/s, wall_timeout s (or None), counted from ``wall_start`` (a
     ``time.perf_counter()`` value; default: construction), so that the phases of one run can
     share one budget; adaptive with dx_tol µm and dt_min, dt_max s. ``error`` µm: the last
     local-error estimate (adaptive only)."""
@@ -114,6 +115,7 @@ class Simulation:
     dt_min: float = 1e-5
     dt_max: float = 0.05
     F_res: float = 5e-3
+    F_res_rel: float = 0.0
     max_cg_iter: int = 2000
     v_max: float = 1e3
     wall_timeout: float | None = None
@@ -141,7 +143,7 @@ class Simulation:
         if not np.isfinite(F).all():
             raise Diverged(f"non-finite force at t = {state.t:.4g} s")
         F_max = float(np.sqrt((F * F).sum(axis=1)).max()) if len(F) else 0.0
-        v, it, res = pcg(L, F, state.v, self.F_res, self.max_cg_iter)
+        v, it, res = pcg(L, F, state.v, max(self.F_res, self.F_res_rel * F_max), self.max_cg_iter)
         self.timings["forces"] += t1 - t0
         self.timings["pcg"] += time.perf_counter() - t1
         if not np.isfinite(res) or not np.isfinite(v).all():
