@@ -20,6 +20,9 @@ ADAPTIVE = ["solver.adaptive=true"]
 MA = "configs/ma_quick.yaml"
 # the liquid-drop reference of tests/test_ma.py (2562 vertices resolve the tip torus)
 LIQUID = ["mesh.vertices=2562", "cell.E_c=0.1", "cell.gamma=0.9", "cell.eta_c=0.2", "ma.R_o=8"]
+# a nearly fluid cortex (E_c·t_c = 0.3 % of γ), its triangles kept by the tangential springs
+FLUID = ["mesh.vertices=2562", "cell.E_c=0.01", "mesh.tangential_stiffness=0.05", "cell.gamma=0.9",
+         "cell.eta_c=0.2", "ma.R_o=8"]
 DPA = "configs/dpa_fig3_quick.yaml"
 THICK = ["cell.t_c=2.0", "adhere.max_time=10", "adhere.steady_rate=0.01", "adhere.window=2"] + ADAPTIVE
 
@@ -121,6 +124,7 @@ def _values(path, overrides):
 def runs():
     cases = {                                 # the longest first
         "liquid_qs": (MA, LIQUID + QS),
+        "fluid_qs": (MA, FLUID + QS),
         "liquid_slow": (MA, LIQUID + ADAPTIVE + ["ma.rate=0.0025", "ma.slow_fraction=0.7", "ma.slow_factor=0.05"]),
         "dpa_qs_rotated": (DPA, THICK + QS + ["mesh.rotation_seed=1"]),
         "dpa_qs_tight": (DPA, THICK + QS + ["solver.F_tol=5e-5"]),
@@ -150,6 +154,16 @@ def test_quasistatic_P_c_of_a_liquid_drop_follows_laplace_and_a_slow_ramp(runs):
     P_ref = P_c_liquid_drop(0.9, 6.0, 3.5)
     assert abs(qs["P_c"] / P_ref - 1) < 0.03, (qs["P_c"], P_ref)
     assert abs(qs["P_c"] / slow["P_c"] - 1) < 0.02, (qs["P_c"], slow["P_c"])
+
+
+def test_a_fluid_cortex_aspirates_through_a_fold_at_laplace(runs):
+    """Laplace's P_c is a fold for a liquid drop: past L_p = R_p the tongue flows in. A nearly
+    fluid cortex (E_c·t_c/γ = 0.003) reports fold = 1 at P_c within 3 % of Laplace; the drop of
+    E_c·t_c/γ = 0.03 above still has an elastic equilibrium past R_p (fold = 0)."""
+    fl = runs["fluid_qs"]
+    assert fl["fold"] == 1.0
+    assert abs(fl["P_c"] / P_c_liquid_drop(0.9, 6.0, 3.5) - 1) < 0.03, fl["P_c"]
+    assert runs["liquid_qs"]["fold"] == 0.0
 
 
 def test_quasistatic_F_s_matches_the_zero_rate_extrapolate_and_not_the_tolerance(runs):
