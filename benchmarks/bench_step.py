@@ -1,13 +1,42 @@
-"""Time per step of one free cell (forces + friction assembly + PCG) and our PCG vs scipy's CG.
+"""Time per step of one free cell (forces + friction assembly + PCG + the step's checks), against
+an in-process baseline, and our PCG vs scipy's CG.
 
-    python benchmarks/bench_step.py [--steps 300]
+    NUMBA_NUM_THREADS=1 python benchmarks/bench_step.py [--steps 300] [--vertices 2562 10242] [--F-res 1e-3]
 
-Prints ms per step at 2562 and 10242 vertices, the split into forces+assembly and PCG, and, on
-the same friction matrix and right-hand side, our numba PCG (cold start) against the block-form
-PCG it replaced (:func:`cellshell.solver.pcg.pcg_kernel` on the concatenated blocks: the
-baseline, same iterates to rounding) and scipy.sparse.linalg.cg with the same block-Jacobi
-preconditioner and tolerance. Targets (issue 2): ≤ 1 ms per step at 2562 vertices; our PCG
-≥ 2× faster than scipy's.
+Per mesh size (Table 1 / S3 cell, dt 1 ms, the config's F_res unless ``--F-res``): 20 steps
+from a 2% radial perturbation, then ``--steps`` timed steps. All figures are thread CPU time
+(``time.thread_time``: steadier than the wall clock while other jobs share the cores; the wall
+clock of the whole step is printed too), in ms per step:
+
+* ``step``: :meth:`Simulation.step` as the experiments call it;
+* its split, timed on the same states (kept in a second, untimed run) with the same calls, one
+  pass over them for ours and one for the baseline:
+  ``forces`` (the terms' ``add``: the fused cortex kernel
+  :func:`cellshell.mechanics.cortex.cortex_forces`, the friction blocks), ``assembly``
+  (:meth:`FrictionBuilder.build` and the PCG's :class:`SolverForm`), ``pcg``
+  (:func:`cellshell.solver.pcg.pcg_parts`, warm start), and ``checks`` (the rest of the step, as
+  :mod:`cellshell.solver.integrate` does it: the finiteness, F_max, v_max and velocity-reversal
+  tests and the Euler update), with their sum;
+* ``baseline``: the same parts with the reference kernels kept for this comparison: the
+  cortex kernel with the per-term arithmetic
+  (:func:`cellshell.mechanics.cortex.cortex_forces_reference`, the hot path before the
+  three-pass kernel) and the block-form PCG (:func:`cellshell.solver.pcg.pcg_kernel` on the
+  concatenated blocks, the solver before the solver form), with the ratios baseline / ours and
+  the largest relative differences of forces and velocities (rounding) and of the CG iterations.
+
+Then, on one friction matrix and right-hand side, our PCG from a cold start against the
+block-form PCG and scipy.sparse.linalg.cg with the same block-Jacobi preconditioner and
+tolerance, on Λ as CSR with the implicit volume term's rank-one part applied matrix-free (as
+CSR that part is dense: 6·10⁷ entries at 2562 vertices, which made scipy's CG 10³× slower).
+
+Measured (2 cores shared with a sweep and tests, so absolute figures drift by ±30 % from hour to
+hour; thread time, 2562 vertices, the previous code alternated with this one in one process on
+the same 300 states): at the default F_res = 0.05 pN (7.0 CG iterations/step) the step went from
+1.85 to 1.25 ms in the quietest hour (forces 0.74 → 0.43, solver form 0.20 → 0.035, PCG 0.72 →
+0.54, checks 0.21 → 0.20 ms; the PCG's last fusions, 1.34× → 1.5× on the PCG, came after); at
+F_res = 1 pN (1.15 iterations) from 1.52 to 0.89 ms; 1.7–1.8× at any load. Target (issue 2):
+≤ 1 ms per step at 2562 vertices; the checks of cellshell/solver/integrate.py (numpy reductions
+over (N, 3) rows, ~0.2 ms) are the largest part left outside the kernels.
 """
 
 from __future__ import annotations
@@ -20,63 +49,170 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as sla
 
 from cellshell.config import load_config
+from cellshell.mechanics.cortex import cortex_forces_reference
 from cellshell.model import make_cell
+from cellshell.solver.friction import FrictionMatrix
 from cellshell.solver.integrate import Simulation, State
-from cellshell.solver.pcg import _block_jacobi, pcg, pcg_kernel
+from cellshell.solver.pcg import SolverForm, _block_jacobi, pcg, pcg_kernel, pcg_parts
+
+tt = time.thread_time
 
 
-def bench(n: int, steps: int) -> None:
-    cfg = load_config(None, [f"mesh.vertices={n}"])  # Table 1 / S3 cell, dt 1 ms, F_res 5 pN
+def _baseline_forces(cell, sim, x):
+    """F and the friction matrix of ``cell.add`` at x, with the reference cortex kernel."""
+    m = cell.material
+    n = len(x)
+    F = np.zeros_like(x)
+    fb = sim.friction_builder(n)
+    A, gV = np.zeros(n), np.zeros((n, 3))
+    cortex_forces_reference(x, cell.faces, cell.edges, cell.d0, cell.k_s, cell.hinges, cell.cos0,
+                            cell.sin0, cell.k_b, m.gamma, cell.P0, m.K, cell.V_star, cell.lambda_l,
+                            cell.offset, cell.offset + cell.n, F, fb.diag, A, gV)
+    fb.add_pairs(cell.edges, cell.visc_blocks)
+    if fb.h > 0.0:
+        fb.add_rank_one(gV, fb.h * m.K / cell.V_star)
+    return F, fb
+
+
+def _warm(states):
+    """The states with x and v copied just before use (untimed): in a step they come hot from
+    the previous step's update, while the kept states have long left the caches."""
+    for s in states:
+        yield State(s.x.copy(), s.v.copy(), s.t, s.step, s.dt, s.cg_iters, s.residual, s.F_max)
+
+
+def _rel(a, b) -> float:
+    s = np.abs(b).max()
+    return float(np.abs(a - b).max() / s) if s > 0 else float(np.abs(a - b).max())
+
+
+def bench(n: int, steps: int, F_res: float | None) -> None:
+    over = [f"mesh.vertices={n}"] + ([f"solver.F_res={F_res}"] if F_res is not None else [])
+    cfg = load_config(None, over)        # Table 1 / S3 cell, dt 1 ms
     cell = make_cell(cfg)
     x = np.array(cell.rest_positions())
     x *= 1 + 0.02 * np.random.default_rng(0).uniform(-1, 1, (n, 1))
     sim = Simulation.from_config([cell], cfg.solver)
+    tol = sim.F_res
     st = State(x, np.zeros_like(x))
     for _ in range(20):
         st = sim.step(st)
-    sim.timings = {"forces": 0.0, "pcg": 0.0}
-    its = 0
-    t0 = time.perf_counter()
+
+    # compile (or load from numba's cache) every kernel timed below
+    Fb, fbb = _baseline_forces(cell, sim, st.x)
+    Lb = fbb.build()
+    pcg_kernel(Lb.diag, Lb.pairs, Lb.blocks, Lb.lr_u, Lb.lr_c, Fb, st.v, tol, sim.max_cg_iter)
+    F, L = sim.forces_and_friction(st.x, st.t)
+    pcg_kernel(L.diag, L.pairs, L.blocks, L.lr_u, L.lr_c, F, st.v, tol, sim.max_cg_iter)
+
+    # the step as the experiments take it
+    st0, its = st, 0
+    w0, t0 = time.perf_counter(), tt()
     for _ in range(steps):
         st = sim.step(st)
         its += st.cg_iters
-    per = (time.perf_counter() - t0) / steps * 1e3
-    f = sim.timings["forces"] / steps * 1e3
-    p = sim.timings["pcg"] / steps * 1e3
-    print(f"N_v = {n:6d}: {per:.3f} ms/step  (forces+assembly {f:.3f} ms, PCG {p:.3f} ms, "
-          f"{its / steps:.1f} CG iterations/step, warm start)")
+    t_step = (tt() - t0) / steps * 1e3
+    w_step = (time.perf_counter() - w0) / steps * 1e3
+    states = [st0]                  # the same states again, kept (not while timing the step:
+    for _ in range(steps - 1):      # keeping them makes every step's arrays fresh memory)
+        states.append(sim.step(states[-1]))
+
+    # its split, and the baseline, on the same states (one pass each: alternating them state by
+    # state would let each evict the other's arrays from the caches)
+    T = dict.fromkeys(("forces", "assembly", "pcg", "checks", "b_forces", "b_assembly", "b_pcg"), 0.0)
+    for s in _warm(states):
+        t0 = tt()
+        F = np.zeros_like(s.x)
+        fb = sim.friction_builder(len(s.x))
+        for term in sim.terms:
+            term.add(s.x, F, fb, s.t)
+        t1 = tt()
+        L = fb.build()
+        form = SolverForm(L)
+        t2 = tt()
+        v, it, res = pcg_parts(*form.args(), F, s.v, tol, sim.max_cg_iter)
+        t3 = tt()
+        # the rest of the step (as Simulation.velocities and .step): checks and the Euler update
+        np.isfinite(F).all()
+        F_max = float(np.sqrt((F * F).sum(axis=1)).max())
+        np.isfinite(res) and np.isfinite(v).all()
+        vmax = float(np.sqrt((v ** 2).sum(axis=1)).max())
+        sim._check_reversal(v, s, vmax)
+        State(s.x + sim.dt * v, v, s.t + sim.dt, s.step + 1, sim.dt, it, res, F_max)
+        t4 = tt()
+        for k, dt in zip(("forces", "assembly", "pcg", "checks"), (t1 - t0, t2 - t1, t3 - t2, t4 - t3)):
+            T[k] += dt
+    b_its = 0
+    for s in _warm(states):
+        t0 = tt()
+        Fb, fbb = _baseline_forces(cell, sim, s.x)
+        t1 = tt()
+        Lb = fbb.build()
+        pairs, blocks = Lb.pairs, Lb.blocks          # concatenated block form
+        t2 = tt()
+        vb, itb, _ = pcg_kernel(Lb.diag, pairs, blocks, Lb.lr_u, Lb.lr_c, Fb, s.v, tol, sim.max_cg_iter)
+        t3 = tt()
+        for k, dt in zip(("b_forces", "b_assembly", "b_pcg"), (t1 - t0, t2 - t1, t3 - t2)):
+            T[k] += dt
+        b_its += itb
+    # agreement with the baseline (untimed): forces, velocities, CG iterations, on every state
+    dF = dv = 0.0
+    dit = 0
+    for s in states:
+        F, L = sim.forces_and_friction(s.x, s.t)
+        v, it, _ = pcg(L, F, s.v, tol, sim.max_cg_iter)
+        Fb, fbb = _baseline_forces(cell, sim, s.x)
+        Lb = fbb.build()
+        vb, itb, _ = pcg_kernel(Lb.diag, Lb.pairs, Lb.blocks, Lb.lr_u, Lb.lr_c, Fb, s.v, tol, sim.max_cg_iter)
+        dF, dv = max(dF, _rel(F, Fb)), max(dv, _rel(v, vb))
+        dit += it != itb
+    sim.reversals = 0
+    T = {k: v / steps * 1e3 for k, v in T.items()}
+    ours = T["forces"] + T["assembly"] + T["pcg"] + T["checks"]
+    base = T["b_forces"] + T["b_assembly"] + T["b_pcg"] + T["checks"]
+    print(f"N_v = {n:6d}, F_res = {tol * 1e3:g} pN: {t_step:.3f} ms/step thread time ({w_step:.3f} ms wall), "
+          f"{its / steps:.2f} CG iterations/step (warm start)")
+    print(f"    ours:     forces {T['forces']:.3f}  assembly {T['assembly']:.3f}  pcg {T['pcg']:.3f}  "
+          f"checks {T['checks']:.3f}  = {ours:.3f} ms")
+    print(f"    baseline: forces {T['b_forces']:.3f}  assembly {T['b_assembly']:.3f}  pcg {T['b_pcg']:.3f}  "
+          f"checks {T['checks']:.3f}  = {base:.3f} ms ({b_its / steps:.2f} CG iterations/step)")
+    print(f"    baseline / ours: forces {T['b_forces'] / T['forces']:.2f}x, pcg {T['b_pcg'] / T['pcg']:.2f}x, "
+          f"step {base / ours:.2f}x;  max relative difference: forces {dF:.1e}, velocities {dv:.1e}, "
+          f"steps with other CG iteration counts {dit}")
 
     # PCG vs scipy on the same system, cold start, same tolerance and preconditioner
     F, L = sim.forces_and_friction(st.x, st.t)
-    A = L.to_csr()
+    A_blk = FrictionMatrix(L.diag, parts=L.parts).to_csr()      # without the rank-one parts
+    lr = [(c, u.ravel()) for u, c in zip(L.lr_u, L.lr_c)]
+    A = sla.LinearOperator(A_blk.shape, matvec=lambda y: A_blk @ y + sum(c * u * (u @ y) for c, u in lr),
+                           dtype=np.float64)
     Minv = _block_jacobi(L.diag, L.pairs, L.blocks)
     M = sp.block_diag(list(Minv), format="csr")
     b = F.ravel()
     # scipy's cg stops on ||r||₂ ≤ rtol·||b||₂; pick rtol so that it reaches our max-norm residual
-    v_ours, it_ours, res = pcg(L, F, None, cfg.solver.F_res)
-    r = b - A @ v_ours.ravel()
+    v_ours, it_ours, res = pcg(L, F, None, tol)
+    r = b - A.matvec(v_ours.ravel())
     rtol = np.linalg.norm(r) / np.linalg.norm(b)
     reps = 20
-    t0 = time.perf_counter()
+    t0 = tt()
     for _ in range(reps):
-        pcg(L, F, None, cfg.solver.F_res)
-    t_ours = (time.perf_counter() - t0) / reps
-    t0 = time.perf_counter()
+        pcg(L, F, None, tol)
+    t_ours = (tt() - t0) / reps
+    t0 = tt()
     for _ in range(reps):
-        v_blk, it_blk, _ = pcg_kernel(L.diag, L.pairs, L.blocks, L.lr_u, L.lr_c, F, np.zeros_like(F),
-                                      cfg.solver.F_res, 2000)
-    t_blk = (time.perf_counter() - t0) / reps
+        v_blk, it_blk, _ = pcg_kernel(L.diag, L.pairs, L.blocks, L.lr_u, L.lr_c, F, np.zeros_like(F), tol, 2000)
+    t_blk = (tt() - t0) / reps
     count = {"n": 0}
-    t0 = time.perf_counter()
+    t0 = tt()
     for _ in range(reps):
         v_sp, info = sla.cg(A, b, rtol=rtol, atol=0.0, M=M, maxiter=5000,
                             callback=lambda _: count.__setitem__("n", count["n"] + 1))
-    t_sp = (time.perf_counter() - t0) / reps
-    res_sp = np.abs(b - A @ v_sp).max()
-    print(f"             PCG cold start: ours {t_ours * 1e3:.3f} ms ({it_ours} it, max residual {res * 1e3:.2f} pN), "
-          f"scipy cg {t_sp * 1e3:.3f} ms ({count['n'] // reps} it, max residual {res_sp * 1e3:.2f} pN): "
+    t_sp = (tt() - t0) / reps
+    res_sp = np.abs(b - A.matvec(v_sp)).max()
+    print(f"    PCG cold start: ours {t_ours * 1e3:.3f} ms ({it_ours} it, max residual {res * 1e3:.3g} pN), "
+          f"scipy cg {t_sp * 1e3:.3f} ms ({count['n'] // reps} it, max residual {res_sp * 1e3:.3g} pN): "
           f"ours {t_sp / t_ours:.1f}x faster")
-    print(f"             baseline (block-form PCG) {t_blk * 1e3:.3f} ms ({it_blk} it): ours {t_blk / t_ours:.2f}x faster, "
+    print(f"    block-form PCG {t_blk * 1e3:.3f} ms ({it_blk} it): ours {t_blk / t_ours:.2f}x faster, "
           f"velocities equal to {np.abs(v_blk - v_ours).max() / np.abs(v_blk).max():.1e} (relative)")
 
 
@@ -84,11 +220,14 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--steps", type=int, default=300)
     ap.add_argument("--vertices", type=int, nargs="*", default=[2562, 10242])
+    ap.add_argument("--F-res", type=float, nargs="*", default=[None],
+                    help="CG tolerances nN (default: the config's solver.F_res)")
     args = ap.parse_args()
     import numba
     print(f"numba threads: {numba.get_num_threads()}")
     for n in args.vertices:
-        bench(n, args.steps)
+        for F_res in args.F_res:
+            bench(n, args.steps, F_res)
 
 
 if __name__ == "__main__":

@@ -36,7 +36,7 @@ from cellshell.mechanics.pressure import osmotic_pressure, pressure_energy_force
 from cellshell.mechanics.springs import spring_constants, spring_energy_forces
 from cellshell.mechanics.viscosity import cortex_viscosity_blocks, liquid_drag_coefficient
 from cellshell.mesh import Mesh, icosphere, random_rotation
-from cellshell.mechanics.cortex import cortex_forces
+from cellshell.mechanics.cortex import cortex_forces, hinge_corners
 from cellshell.mechanics.tangential import add_tangential_springs
 from cellshell.mesh.geometry import face_normals_areas, mixed_areas, volume, volume_gradient
 
@@ -79,6 +79,11 @@ class Cell:
         self.faces = ref.faces + offset
         self.edges = np.ascontiguousarray(ref.edges + offset)
         self.hinges = np.ascontiguousarray(ref.hinges + offset)
+        if not np.array_equal(self.hinges[:, :2], self.edges):
+            raise ValueError("the mesh's hinges must follow its edges (row e of hinges = edge e)")
+        # the fused kernel's topology, unsigned: faces, hinges, the corners of c1 in each hinge's faces
+        self._kernel_topology = tuple(np.ascontiguousarray(a, dtype=np.uint32) for a in (
+            self.faces, self.hinges, hinge_corners(ref.faces, ref.hinges, ref.edge_faces)))
         x0 = ref.vertices
         self.Y_t = float(Y_t)
         self._set_rest_shape(x0)
@@ -88,7 +93,21 @@ class Cell:
         self.P0 = osmotic_pressure(m.gamma, self.A0, self.V_star)
         self.lambda_l = liquid_drag_coefficient(m.eta_l, m.R)
         self.visc_blocks = cortex_viscosity_blocks(len(self.edges), m.t_c, m.eta_c)
+        self._freeze_viscosity()
         self._geom = (None, None, None)
+
+    def _freeze_viscosity(self) -> None:
+        """The viscosity's pairs and blocks as read-only arrays that own their memory: the PCG
+        takes such arrays as constant and builds its row structure for them once
+        (:meth:`cellshell.solver.friction.FrictionBuilder.add_pairs`)."""
+        self._visc_pairs = np.array(self.edges, dtype=np.int64)
+        self.visc_blocks = np.array(self.visc_blocks, dtype=np.float64)
+        for a in (self._visc_pairs, self.visc_blocks):
+            a.setflags(write=False)
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        self._freeze_viscosity()      # unpickled arrays come writable, over a bytes buffer
 
     def _set_rest_shape(self, x0: np.ndarray) -> None:
         """Rest lengths d* and stiffnesses k_s (S7–S8), rest angles θ* (S9) and the tangential
@@ -133,14 +152,18 @@ class Cell:
         N = len(x)
         A = np.zeros(N)
         gV = np.zeros((N, 3))
-        cortex_forces(x, self.faces, self.edges, self.d0, self.k_s, self.hinges, self.cos0, self.sin0,
+        xc = x if _flat(x) else np.ascontiguousarray(x, dtype=np.float64)
+        Fc = F if _flat(F) else np.zeros((N, 3))      # the kernel reads x, F as flat arrays
+        cortex_forces(xc, *self._kernel_topology, self.d0, self.k_s, self.cos0, self.sin0,
                       self.k_b, m.gamma, self.P0, m.K, self.V_star, self.lambda_l, self.offset,
-                      self.offset + self.n, F, fb.diag, A, gV)
+                      self.offset + self.n, Fc, fb.diag, A, gV)
+        if Fc is not F:
+            F += Fc
         if self.k_t is not None:
             add_tangential_springs(x, self.faces, self.edges, self.d0, self.k_t, self.offset,
                                    self.offset + self.n, F)
         self._geom = (x, A, gV)
-        fb.add_pairs(self.edges, self.visc_blocks)
+        fb.add_pairs(self._visc_pairs, self.visc_blocks)
         if fb.h > 0.0:
             # linearly implicit volume term: h·∇²(½K(V − V*)²/V*) ≈ h·K/V*·∇V∇Vᵀ (S18)
             fb.add_rank_one(gV, fb.h * m.K / self.V_star)
@@ -172,6 +195,11 @@ class Cell:
             Rm = random_rotation(rotation_seed) if not hasattr(rotation_seed, "shape") else rotation_seed
             xr = xr @ np.asarray(Rm).T
         return xr + np.asarray(center, float)
+
+
+def _flat(a: np.ndarray) -> bool:
+    """Whether a is a C-contiguous float64 array (the fused kernel's x and F)."""
+    return a.dtype == np.float64 and a.flags.c_contiguous
 
 
 def total_energy(cell: Cell, x: np.ndarray) -> tuple[float, np.ndarray]:

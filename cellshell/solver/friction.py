@@ -29,6 +29,14 @@ import numpy as np
 import scipy.sparse as sp
 
 
+def _as_array(a, dtype, tail: tuple) -> np.ndarray:
+    """a as a C-contiguous array of dtype and shape (-1, *tail); a itself if it is one already."""
+    if (isinstance(a, np.ndarray) and a.dtype == dtype and a.ndim == 1 + len(tail)
+            and a.shape[1:] == tail and a.flags.c_contiguous):
+        return a
+    return np.ascontiguousarray(a, dtype=dtype).reshape((-1,) + tail)
+
+
 class FrictionMatrix:
     """Assembled block form of Λ (+ h·H). Shapes: diag (N,3,3), pairs (P,2) int64, blocks (P,3,3),
     rank-one parts lr_u (M,N,3) with coefficients lr_c (M,): Λ += Σ_m lr_c[m]·u_m·u_mᵀ.
@@ -121,9 +129,13 @@ class FrictionBuilder:
         np.add.at(self.diag, np.asarray(nodes, dtype=np.int64), blocks)
 
     def add_pairs(self, pairs: np.ndarray, blocks: np.ndarray) -> None:
-        """Append pair blocks. pairs (P,2) int64 node indices, blocks (P,3,3) symmetric PSD."""
-        pairs = np.ascontiguousarray(pairs, dtype=np.int64).reshape(-1, 2)
-        blocks = np.ascontiguousarray(blocks, dtype=np.float64).reshape(-1, 3, 3)
+        """Append pair blocks. pairs (P,2) int64 node indices, blocks (P,3,3) symmetric PSD.
+
+        Arrays already in that form are kept as they are (no copy, no new view): read-only ones
+        (a cell's edges and viscosity blocks) are taken as constant by the PCG, which then builds
+        its row structure for them once (:func:`cellshell.solver.pcg.SolverForm`)."""
+        pairs = _as_array(pairs, np.int64, (2,))
+        blocks = _as_array(blocks, np.float64, (3, 3))
         if len(pairs) != len(blocks):
             raise ValueError("pairs and blocks differ in length")
         if len(pairs):
@@ -143,5 +155,6 @@ class FrictionBuilder:
         copy: the PCG reads them part by part, :attr:`FrictionMatrix.pairs` concatenates on use)."""
         parts = list(zip(self._pairs, self._blocks))
         if self._lr_u:
-            return FrictionMatrix(self.diag, None, None, np.stack(self._lr_u), np.array(self._lr_c), parts=parts)
+            return FrictionMatrix(self.diag, None, None, np.array(self._lr_u, dtype=np.float64),  # a copy
+                                  np.array(self._lr_c), parts=parts)
         return FrictionMatrix(self.diag, parts=parts)

@@ -65,6 +65,21 @@ def _dot_norms(a, b):
     return ab, aa, bb
 
 
+@njit
+def _max_norm2(a):
+    """(max_i |a_i|², all finite) of an (N, 3) array in one pass: the step's checks, without
+    numpy's temporaries (263 → 29 µs per step at 2562 vertices)."""
+    m = 0.0
+    finite = True
+    for i in range(a.shape[0]):
+        s = a[i, 0] * a[i, 0] + a[i, 1] * a[i, 1] + a[i, 2] * a[i, 2]
+        if not np.isfinite(s):
+            finite = False
+        elif s > m:
+            m = s
+    return m, finite
+
+
 class Diverged(RuntimeError):
     """The simulation produced non-finite values or runaway speeds."""
 
@@ -123,6 +138,7 @@ class Simulation:
     timings: dict = field(default_factory=lambda: {"forces": 0.0, "pcg": 0.0}, repr=False)
     reversals: int = field(default=0, repr=False)
     error: float = field(default=0.0, repr=False)
+    _vmax: float = field(default=0.0, repr=False)
 
     def friction_builder(self, n_nodes: int) -> FrictionBuilder:
         """An empty builder for this step: Δt, and whether the cell terms are implicit."""
@@ -140,14 +156,17 @@ class Simulation:
         t0 = time.perf_counter()
         F, L = self.forces_and_friction(state.x, state.t)
         t1 = time.perf_counter()
-        if not np.isfinite(F).all():
+        F2, finite = _max_norm2(F)
+        if not finite:
             raise Diverged(f"non-finite force at t = {state.t:.4g} s")
-        F_max = float(np.sqrt((F * F).sum(axis=1)).max()) if len(F) else 0.0
+        F_max = float(np.sqrt(F2))
         v, it, res = pcg(L, F, state.v, max(self.F_res, self.F_res_rel * F_max), self.max_cg_iter)
         self.timings["forces"] += t1 - t0
         self.timings["pcg"] += time.perf_counter() - t1
-        if not np.isfinite(res) or not np.isfinite(v).all():
+        v2, finite = _max_norm2(v)
+        if not np.isfinite(res) or not finite:
             raise Diverged(f"conjugate gradient failed (friction matrix not positive definite?) at t = {state.t:.4g} s")
+        self._vmax = float(np.sqrt(v2))
         return v, it, res, F_max
 
     def step(self, state: State) -> State:
@@ -156,7 +175,7 @@ class Simulation:
         if self.wall_timeout is not None and time.perf_counter() - self.wall_start > self.wall_timeout:
             raise WallTimeout(f"wall-clock limit of {self.wall_timeout:g} s reached at t = {state.t:.4g} s")
         v, it, res, F_max = self.velocities(state)
-        vmax = float(np.sqrt((v**2).sum(axis=1)).max())
+        vmax = self._vmax
         if vmax > self.v_max:
             raise Diverged(f"node speed {vmax:.3g} µm/s exceeds v_max = {self.v_max:g} µm/s at t = {state.t:.4g} s")
         self._check_reversal(v, state, vmax)
