@@ -108,28 +108,9 @@ def _cumulative(u, delta, R, c, sig0, h, g_r, d15, sd, Sd, out):
     σ0 = 0), stiffness] into out (4,): G = R̂·∫_{−δ}^{g(r)} f dg' (R̂ = R of the gap).
     Pair constants: c = Ê/(π√R̂_s) of the repulsion, d15 = δ^{3/2}, sd = √δ (δ > 0, else 0),
     Sd = S(−δ) of the adhesion shape."""
-    g = 0.5 * u / R - delta
-    rep = 0.0
-    stf = 0.0
-    if delta > 0.0:
-        if g < 0.0:
-            q = math.sqrt(-g)
-            rep = c * (2.0 / 3.0) * (d15 - q * q * q)
-            stf = c * (sd - q)
-            lo = -delta if -delta > -g_r else -g_r
-            if g > lo:
-                stf += sig0 / g_r * (g - lo)
-        else:
-            rep = c * (2.0 / 3.0) * d15
-            stf = c * sd + sig0 / g_r * (delta if delta < g_r else g_r)
-    adh = -sig0 * (_adh_S(g, h, g_r) - Sd)
-    ha = 0.5 * h if sig0 > 0.0 else 0.0
-    ga = g if g < ha else ha
-    area = ga + delta if ga + delta > 0.0 else 0.0
-    out[0] = R * rep
-    out[1] = R * adh
-    out[2] = R * area
-    out[3] = R * stf
+    r = _cumulative4(u, delta, R, c, sig0, h, g_r, d15, sd, Sd, 0.5 * h if sig0 > 0.0 else 0.0, sig0 / g_r)
+    for k in range(4):
+        out[k] = r[k]
 
 
 @njit

@@ -71,6 +71,31 @@ def _block_jacobi(diag, pairs, blocks):
     return _invert_blocks(M)
 
 
+@njit(inline="always")
+def _invert3(m00, m01, m02, m10, m11, m12, m20, m21, m22, Minv, i):
+    """Minv[i] = the inverse of the 3×3 block m by cofactors; a singular block (a node with no
+    friction at all) gives the identity, which keeps CG defined."""
+    c00 = m11 * m22 - m12 * m21
+    c01 = m12 * m20 - m10 * m22
+    c02 = m10 * m21 - m11 * m20
+    det = m00 * c00 + m01 * c01 + m02 * c02
+    if det == 0.0 or not np.isfinite(det):
+        for a in range(3):
+            for b in range(3):
+                Minv[i, a, b] = 1.0 if a == b else 0.0
+        return
+    inv = 1.0 / det
+    Minv[i, 0, 0] = c00 * inv
+    Minv[i, 1, 0] = c01 * inv
+    Minv[i, 2, 0] = c02 * inv
+    Minv[i, 0, 1] = (m02 * m21 - m01 * m22) * inv
+    Minv[i, 1, 1] = (m00 * m22 - m02 * m20) * inv
+    Minv[i, 2, 1] = (m01 * m20 - m00 * m21) * inv
+    Minv[i, 0, 2] = (m01 * m12 - m02 * m11) * inv
+    Minv[i, 1, 2] = (m02 * m10 - m00 * m12) * inv
+    Minv[i, 2, 2] = (m00 * m11 - m01 * m10) * inv
+
+
 @njit
 def _invert_blocks(M):
     """Inverse of each 3×3 block of M (n, 3, 3), by cofactors; a singular block (a node with no
@@ -78,28 +103,8 @@ def _invert_blocks(M):
     n = M.shape[0]
     Minv = np.empty_like(M)
     for i in range(n):
-        m00, m01, m02 = M[i, 0, 0], M[i, 0, 1], M[i, 0, 2]
-        m10, m11, m12 = M[i, 1, 0], M[i, 1, 1], M[i, 1, 2]
-        m20, m21, m22 = M[i, 2, 0], M[i, 2, 1], M[i, 2, 2]
-        c00 = m11 * m22 - m12 * m21
-        c01 = m12 * m20 - m10 * m22
-        c02 = m10 * m21 - m11 * m20
-        det = m00 * c00 + m01 * c01 + m02 * c02
-        if det == 0.0 or not np.isfinite(det):
-            for a in range(3):
-                for b in range(3):
-                    Minv[i, a, b] = 1.0 if a == b else 0.0
-            continue
-        inv = 1.0 / det
-        Minv[i, 0, 0] = c00 * inv
-        Minv[i, 1, 0] = c01 * inv
-        Minv[i, 2, 0] = c02 * inv
-        Minv[i, 0, 1] = (m02 * m21 - m01 * m22) * inv
-        Minv[i, 1, 1] = (m00 * m22 - m02 * m20) * inv
-        Minv[i, 2, 1] = (m01 * m20 - m00 * m21) * inv
-        Minv[i, 0, 2] = (m01 * m12 - m02 * m11) * inv
-        Minv[i, 1, 2] = (m02 * m10 - m00 * m12) * inv
-        Minv[i, 2, 2] = (m00 * m11 - m01 * m10) * inv
+        _invert3(M[i, 0, 0], M[i, 0, 1], M[i, 0, 2], M[i, 1, 0], M[i, 1, 1], M[i, 1, 2],
+                 M[i, 2, 0], M[i, 2, 1], M[i, 2, 2], Minv, i)
     return Minv
 
 
@@ -564,25 +569,7 @@ def _invert_row(diag, ptr, cval, i, Minv):
         m11 += c
         m22 += c
         t += np.uint64(1)
-    c00 = m11 * m22 - m12 * m21
-    c01 = m12 * m20 - m10 * m22
-    c02 = m10 * m21 - m11 * m20
-    det = m00 * c00 + m01 * c01 + m02 * c02
-    if det == 0.0 or not np.isfinite(det):
-        for a in range(3):
-            for b in range(3):
-                Minv[i, a, b] = 1.0 if a == b else 0.0
-        return
-    inv = 1.0 / det
-    Minv[i, 0, 0] = c00 * inv
-    Minv[i, 1, 0] = c01 * inv
-    Minv[i, 2, 0] = c02 * inv
-    Minv[i, 0, 1] = (m02 * m21 - m01 * m22) * inv
-    Minv[i, 1, 1] = (m00 * m22 - m02 * m20) * inv
-    Minv[i, 2, 1] = (m01 * m20 - m00 * m21) * inv
-    Minv[i, 0, 2] = (m01 * m12 - m02 * m11) * inv
-    Minv[i, 1, 2] = (m02 * m10 - m00 * m12) * inv
-    Minv[i, 2, 2] = (m00 * m11 - m01 * m10) * inv
+    _invert3(m00, m01, m02, m10, m11, m12, m20, m21, m22, Minv, i)
 
 
 @njit
