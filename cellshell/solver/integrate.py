@@ -138,7 +138,6 @@ class Simulation:
     timings: dict = field(default_factory=lambda: {"forces": 0.0, "pcg": 0.0}, repr=False)
     reversals: int = field(default=0, repr=False)
     error: float = field(default=0.0, repr=False)
-    _vmax: float = field(default=0.0, repr=False)
 
     def friction_builder(self, n_nodes: int) -> FrictionBuilder:
         """An empty builder for this step: Δt, and whether the cell terms are implicit."""
@@ -151,8 +150,9 @@ class Simulation:
             term.add(x, F, fb, t)
         return F, fb.build()
 
-    def velocities(self, state: State) -> tuple[np.ndarray, int, float, float]:
-        """v (N,3) µm/s, CG iterations, CG residual nN and the largest node force nN at ``state``."""
+    def velocities(self, state: State) -> tuple[np.ndarray, int, float, float, float]:
+        """v (N,3) µm/s, CG iterations, CG residual nN, the largest node force nN at ``state`` and
+        the largest node speed µm/s."""
         t0 = time.perf_counter()
         F, L = self.forces_and_friction(state.x, state.t)
         t1 = time.perf_counter()
@@ -166,16 +166,14 @@ class Simulation:
         v2, finite = _max_norm2(v)
         if not np.isfinite(res) or not finite:
             raise Diverged(f"conjugate gradient failed (friction matrix not positive definite?) at t = {state.t:.4g} s")
-        self._vmax = float(np.sqrt(v2))
-        return v, it, res, F_max
+        return v, it, res, F_max, float(np.sqrt(v2))
 
     def step(self, state: State) -> State:
         """One step x(t + Δt) = x(t) + Δt·v: forward Euler (S29) with Λ·v = F(x), or linearly
         implicit with (Λ + Δt·H)·v = F(x) (``scheme = "implicit"``; H below)."""
         if self.wall_timeout is not None and time.perf_counter() - self.wall_start > self.wall_timeout:
             raise WallTimeout(f"wall-clock limit of {self.wall_timeout:g} s reached at t = {state.t:.4g} s")
-        v, it, res, F_max = self.velocities(state)
-        vmax = self._vmax
+        v, it, res, F_max, vmax = self.velocities(state)
         if vmax > self.v_max:
             raise Diverged(f"node speed {vmax:.3g} µm/s exceeds v_max = {self.v_max:g} µm/s at t = {state.t:.4g} s")
         self._check_reversal(v, state, vmax)
