@@ -482,6 +482,8 @@ def run_points(grid: Grid, experiment: str, out: str | Path, *, jobs: int | None
     store = PartStore(out)
     t_start = time.perf_counter()
     selected = select_shard(grid.points, shard)
+    if shard is None:  # the exclusive lock is held: no other writer (shards share the folder)
+        store.clear_temps()
     existing = store.keys()
     for path in store.quarantine([p.key for p in selected if p.key in existing]):
         print(f"warning: unreadable part moved to {path}; its point is recomputed", file=sys.stderr)

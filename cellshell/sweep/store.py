@@ -174,6 +174,16 @@ class PartStore:
             return set()
         return {p.stem for p in self.parts.glob("*.parquet")}
 
+    def clear_temps(self) -> list[Path]:
+        """Remove the temp files a killed writer left (``.<key>.parquet.<pid>.tmp``; never read
+        as parts). Only safe while no other process writes here (the folder's exclusive lock)."""
+        if not self.parts.is_dir():
+            return []
+        stale = sorted(self.parts.glob(".*.tmp"))
+        for p in stale:
+            p.unlink(missing_ok=True)
+        return stale
+
     def quarantine(self, keys: Iterable[str]) -> list[Path]:
         """Move the parts of ``keys`` that do not read back (truncated, not Parquet, no status)
         to ``DIR/corrupt/`` (never deleted) so that their points are recomputed; returns the

@@ -62,7 +62,8 @@ def test_sigkill_then_resume(tmp_path):
     proc.wait(10)
     before = {p.name: p.stat().st_mtime_ns for p in parts.glob("*.parquet")}
     assert 5 <= len(before) < 18, "kill came too late to test a resume"
-    assert not list(parts.glob(".*"))  # no temp files are left as parts
+    # a write cut by the kill may leave its temp file; it is not a part (not *.parquet)
+    assert all(p.name.endswith(".tmp") for p in parts.glob(".*"))
 
     second = tmp_path / "calls2.txt"
     proc = _start(tmp_path, second)
@@ -70,6 +71,7 @@ def test_sigkill_then_resume(tmp_path):
     assert proc.returncode == 0, err.decode()[-2000:]
     after = {p.name: p.stat().st_mtime_ns for p in parts.glob("*.parquet")}
     assert len(after) == 18
+    assert not list(parts.glob(".*"))  # the resumed run removed what the killed writers left
     assert all(after[n] == t for n, t in before.items())  # finished parts untouched
     # the rerun computed exactly the points that had no part
     assert len(second.read_text().splitlines()) == 18 - len(before)

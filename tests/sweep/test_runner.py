@@ -158,3 +158,18 @@ def test_a_local_sweep_leaves_joblib_parallel_usable(tmp_path, registry):
     s = run_sweep(toy_sweep((2, 1, 1)), tmp_path / "s", backend="local", jobs=2, guard=False, progress=False)
     assert s.ran["ok"] == 2
     assert Parallel(n_jobs=2)(delayed(abs)(-i) for i in range(4)) == [0, 1, 2, 3]
+
+
+def test_a_killed_writers_temp_file_is_removed_not_read(tmp_path, registry):
+    """A temp part left by a writer killed mid-write is not a part, and a rerun removes it;
+    a shard (the folder shared with other writers) leaves it alone."""
+    registry("toy", toy_ma)
+    run_sweep(toy_sweep(), tmp_path, backend="serial", progress=False)
+    parts = tmp_path / "parts"
+    stale = parts / f".{next(parts.glob('*.parquet')).name}.4242.tmp"
+    stale.write_bytes(b"PAR1 cut short")
+    s = run_sweep(toy_sweep(), tmp_path, backend="serial", progress=False, shard=(1, 2))
+    assert s.skipped == s.selected and stale.exists()
+    s = run_sweep(toy_sweep(), tmp_path, backend="serial", progress=False)
+    assert s.skipped == 8 and not stale.exists()
+    assert len(pd.read_parquet(collect(tmp_path))) == 8
