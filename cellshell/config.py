@@ -118,6 +118,9 @@ class ContactParams(_Section):
     model: Literal["local", "sphere"] = _f(
         "local", "contact law: local (traction of the local gap, cellshell/contact/local_law.py) "
                  "or sphere (the paper's MD discs about the sphere contact point, S1-S6)")
+    frame: Literal["axis", "spheres"] = _f(
+        "axis", "local model: direction of each pair's gap, the line of the two cells' centroids (axis) or of "
+                "the triangles' curvature-sphere centres (spheres, S5-S6)")
     h0_edge: Quantity("", ge=0) = _f(
         1.0, "local model: smallest adhesive range in mean rest edge lengths l, h = max(h0, h0_edge*l)")
     implicit: bool = Field(

@@ -13,7 +13,11 @@ For a candidate pair (α of body A, β of body B), with κ the triangle curvatur
 1. Spheres: R_α = 1/κ_α through α's vertices, centre C_α (see :mod:`.geometry`); same for β.
    n_αβ = (C_β − C_α)/|C_β − C_α| (from α to β), δ = R_α + R_β − |C_β − C_α| (approach),
    R̂ = (κ_α + κ_β)⁻¹, Ê_AB = ((1−ν_A²)/E_A + (1−ν_B²)/E_B)⁻¹. Pairs that do not face each other
-   (n·n_α ≤ 0 or n·n_β ≥ 0) are skipped.
+   (n·n_α ≤ 0 or n·n_β ≥ 0) are skipped. The local law with ``centroids`` (``contact.frame:
+   axis``, the default) takes n along the line of the two bodies' centroids instead: one frame
+   for every pair of two bodies, so the projections of a triangle's partners tile it. The
+   spheres' frames tilt with the kink triangles of a contact line and do not (a symmetric
+   peel's line force 0.77–0.80 of Young–Dupré's at 20–30°; docs/validation.md).
 2. (state, a, c) from the MD law (:mod:`.maugis_dugdale`, ``md_mode`` "geometric" | "full") for δ.
 3. Contact point x_C = C_α + (R_α − δ/2) n (mid-plane of the overlap or gap, on the line of
    centres). Both triangles are projected on the plane through x_C normal to n (S6 projection),
@@ -173,11 +177,12 @@ NREC = R_RES + N_RES
 
 @njit
 def _eval_pairs(lo, hi, x, faces, face_body, S, pairs, E_body, nu_body, w_mat, h0, kappa_rep, mode,
-                quad, pair_out, rec, kappa, kappa_min, done):
+                quad, pair_out, rec, kappa, kappa_min, done, axes, use_axes):
     """Pairs lo..hi−1: pair_out[p] (zero for a pair without contact) and, for an active pair,
     rec[p] = [n, t1, t2, ∇z_α, ∇z_β, res] (the pair frame, the flat triangles' slopes of the local
     law and the integrals, :mod:`.slots`). The sphere table S is filled on first use of a face
-    (done[f] cleared by the caller)."""
+    (done[f] cleared by the caller). With ``use_axes`` (local law) the pair frame n is
+    axes[A, B] (unit, from body A to body B) instead of the line of the spheres' centres."""
     T1 = np.empty((3, 2))
     T2 = np.empty((3, 2))
     C1 = np.empty((3, 2))
@@ -216,7 +221,10 @@ def _eval_pairs(lo, hi, x, faces, face_body, S, pairs, E_body, nu_body, w_mat, h
         dy = S[fb, 1] - S[fa, 1]
         dz = S[fb, 2] - S[fa, 2]
         dist = math.sqrt(dx * dx + dy * dy + dz * dz)
-        nx, ny, nz = dx / dist, dy / dist, dz / dist
+        if use_axes:
+            nx, ny, nz = axes[A, Bb, 0], axes[A, Bb, 1], axes[A, Bb, 2]
+        else:
+            nx, ny, nz = dx / dist, dy / dist, dz / dist
         ca = nx * S[fa, 5] + ny * S[fa, 6] + nz * S[fa, 7]
         if ca <= 0.0:
             continue
@@ -432,7 +440,8 @@ def _as_body_matrix(w, n_bodies):
 def cell_contact(x, faces, face_body, kappa_face, pairs, E_body, nu_body, w, h0,
                  lambda_n=0.0, lambda_t=0.0, F=None, fric=None, node_area=None,
                  node_normal=None, kappa_min=1e-3, md_mode="geometric",
-                 quadrature="exact", dt_stiff=0.0, kappa_rep=0.0, buffers=None) -> ContactStats:
+                 quadrature="exact", dt_stiff=0.0, kappa_rep=0.0, buffers=None,
+                 centroids=None) -> ContactStats:
     """MD contact forces between triangles of different bodies (S1–S6, S23–S25).
 
     x (N, 3) µm; faces (F, 3) int64 global node indices; face_body (F,) int64;
@@ -444,7 +453,9 @@ def cell_contact(x, faces, face_body, kappa_face, pairs, E_body, nu_body, w, h0,
     quadrature is always exact); quadrature "exact" (edge integrals, default) or "gauss7" (the
     paper's 7-point rule, see the module docstring); dt_stiff s: time step of the linearly
     implicit contact stiffness (local law only; 0 = explicit); kappa_rep 1/µm: curvature floor
-    of the local law's repulsion (0 = kappa_min); buffers: a :class:`PairBuffers` to reuse.
+    of the local law's repulsion (0 = kappa_min); buffers: a :class:`PairBuffers` to reuse;
+    centroids (n_bodies, 3) µm: local law only, the pair frame is then the line of the two bodies'
+    centroids (``contact.frame: axis``) instead of that of the triangles' sphere centres.
     Adds into F (N, 3) nN, node_area (N,) µm², node_normal (N, 3) µm² (area-weighted, towards the
     other body, not normalised) and fric (a FrictionBuilder; pair blocks nN·s/µm) when given.
     """
@@ -472,8 +483,14 @@ def cell_contact(x, faces, face_body, kappa_face, pairs, E_body, nu_body, w, h0,
     S, done, rec = buffers.get(faces.shape[0], P)
     out = np.empty((P, 6))
     mode = md_mode_code(md_mode)
+    axes = np.zeros((nb, nb, 3))
+    use_axes = centroids is not None and mode == MODE_LOCAL
+    if use_axes:
+        d = np.asarray(centroids, float)[None, :, :] - np.asarray(centroids, float)[:, None, :]
+        norm = np.linalg.norm(d, axis=2, keepdims=True)
+        axes = np.divide(d, norm, out=axes, where=norm > 0.0)
     args = (x, faces, face_body, S, pairs, E_body, nu_body, w_mat, float(h0), float(kappa_rep), mode,
-            quadrature_code(quadrature), out, rec, kappa_face, float(kappa_min), done)
+            quadrature_code(quadrature), out, rec, kappa_face, float(kappa_min), done, axes, use_axes)
     done[:] = False
     _eval_pairs(0, P, *args)
     fr_pairs, fr_blocks, state, active = _scatter_pairs(faces, pairs, out, rec, float(lambda_n), float(lambda_t),

@@ -105,7 +105,9 @@ class CellCellContact:
     or "geometric" | "full" (sphere model, range h0). Candidate pairs are searched within h0 + ``overlap`` (µm) for the sphere model
     (two overlapping spheres have interacting triangles up to δ apart) and within h + 2·b_max
     for the local law (b_max the largest cap height of the rounded triangles, re-evaluated at
-    every step).
+    every step). ``frame`` (local law): "axis" measures every pair's gap of two cells along the
+    line of their node centroids, "spheres" along the line of the triangles' sphere centres
+    (:mod:`.pairs`, step 1).
 
     ``R_max`` (µm) caps each triangle's curvature-sphere radius (the kernels' κ floor is
     1/R_max). Between flattened triangles the sphere–sphere Hertz pressure vanishes like
@@ -121,7 +123,7 @@ class CellCellContact:
     def __init__(self, cells, E_cc: float, nu_cc: float, w: float, h0: float, lambda_n: float,
                  lambda_t: float, skin: float = 0.1, md_mode: str = "geometric", overlap: float = 0.5,
                  R_max: float = 1e3, quadrature: str = "exact", h0_edge: float = 0.0,
-                 implicit: bool = False):
+                 implicit: bool = False, frame: str = "axis"):
         self.cells = cells
         self.faces = np.ascontiguousarray(np.concatenate([c.faces for c in cells]))
         self.face_body = np.concatenate([np.full(len(c.faces), b, np.int64) for b, c in enumerate(cells)])
@@ -138,6 +140,9 @@ class CellCellContact:
         # the range of the law: h0, or for the local law at least h0_edge mean edge lengths
         self.h = max(self.h0, float(h0_edge) * self.edge) if md_mode == "local" else self.h0
         self.implicit = bool(implicit) and md_mode == "local"
+        if frame not in ("axis", "spheres"):
+            raise ValueError(f"frame must be 'axis' or 'spheres', not {frame!r}")
+        self.axis_frame = frame == "axis" and md_mode == "local"
         # margin: the sphere model's discs reach triangles up to its spheres' overlap apart
         # (h0 + overlap); the local law's gap is that of the rounded triangles, whose caps reach
         # b beyond the flat ones, so it asks for h + 2·b_max (+ GUARD) at every step
@@ -157,7 +162,7 @@ class CellCellContact:
         return cls(cells, contact.E_cc, contact.nu_cc, contact.w, contact.h0, contact.lambda_n,
                    contact.lambda_t, contact.skin, md_mode="local" if local else "geometric",
                    R_max=R_max, quadrature=contact.quadrature, h0_edge=contact.h0_edge,
-                   implicit=contact.implicit)
+                   implicit=contact.implicit, frame=contact.frame)
 
     def candidates(self, x):
         """(pairs (P, 2), κ (F,) 1/µm): the candidate face pairs and the curvatures they need
@@ -197,10 +202,15 @@ class CellCellContact:
                                   md_mode=self.md_mode, kappa_min=self.kappa_min,
                                   quadrature=self.quadrature,
                                   dt_stiff=fb.dt if (self.implicit and fb is not None) else 0.0,
-                                  kappa_rep=self.kappa_rep, buffers=self._buffers)
+                                  kappa_rep=self.kappa_rep, buffers=self._buffers,
+                                  centroids=self.centroids(x) if self.axis_frame else None)
         if self.md_mode == "local":
             remove_rigid_residual(x, Fc)
         F += Fc
+
+    def centroids(self, x) -> np.ndarray:
+        """(n_cells, 3) µm: each cell's node centroid, whose lines give the axis frame."""
+        return np.array([x[c.nodes].mean(axis=0) for c in self.cells])
 
     def contact_area(self, cell) -> float:
         """A_c of one cell: the sum of its nodes' contact areas (µm²)."""

@@ -34,8 +34,8 @@ force imbalance up to F_res at every node (:mod:`cellshell.solver.pcg`), so with
 F_res = 1 pN the largest node force of an MA cell stalls at 0.3–1.6 pN and never meets F_tol =
 0.1 pN; at F_res = 0.01 pN it falls below F_tol within 5 s (docs/validation.md).
 
-Adhesion and spreading phases end on a steady contact, which can still recede; quasi-static they
-go on to an equilibrium (:class:`Settled`, :func:`phase_stop`).
+Adhesion and spreading phases end on a steady contact, which need not be an equilibrium yet;
+quasi-static they go on to one (:class:`Settled`, :func:`phase_stop`).
 """
 
 from __future__ import annotations

@@ -36,12 +36,15 @@ def _spheres(nv, R, delta, seed=1):
     return x, faces, fb, len(xa)
 
 
-def _force_on_b(nv, R, delta, w, h):
+def _force_on_b(nv, R, delta, w, h, frame="axis"):
+    """Contact forces of two meshed spheres δ apart on z; frame "axis" (the line of their
+    centroids, ``contact.frame``'s default) or "spheres" (the triangles' sphere centres)."""
     x, faces, fb, na = _spheres(nv, R, delta)
     kap = triangle_curvature(x, faces)
     pairs = find_pairs(x, faces, fb, h + 2 * abs(delta) + 0.1)
+    cen = np.array([x[:na].mean(0), x[na:].mean(0)]) if frame == "axis" else None
     F, st = cell_contact_forces(x, faces, fb, kap, pairs, [E, E], [NU, NU], w, h,
-                                md_mode="local", kappa_min=1e-3)
+                                md_mode="local", kappa_min=1e-3, centroids=cen)
     return F, na, st
 
 
@@ -50,23 +53,25 @@ def exact_gap_load(R, delta, w, h, Eh):
     return naive.exact_gap_load(naive.two_spheres_gap(R, delta), 0.999 * R, R / 2, Eh, w, h)
 
 
+@pytest.mark.parametrize("frame", ["axis", "spheres"])
 @pytest.mark.parametrize("nv, tol, net", [(642, 0.02, 0.02), (2562, 0.003, 0.002)])
 @pytest.mark.parametrize("delta", [0.01, 0.05, 0.2])
-def test_hertz_between_meshed_spheres(nv, tol, net, delta):
+def test_hertz_between_meshed_spheres(nv, tol, net, delta, frame):
     """... and the pair forces balance over the tiling: each triangle takes its traction along
     its own normal, so the net force (the tiling's error) falls with the mesh."""
     R = 6.0
-    F, na, st = _force_on_b(nv, R, delta, 0.0, 0.05)
+    F, na, st = _force_on_b(nv, R, delta, 0.0, 0.05, frame)
     ref = 4 / 3 * EH * math.sqrt(R / 2) * delta ** 1.5
     assert F[na:, 2].sum() == pytest.approx(ref, rel=0.03)       # the issue's bound
     assert F[na:, 2].sum() == pytest.approx(exact_gap_load(R, delta, 0.0, 0.05, EH), rel=tol)
     assert np.abs(F.sum(0)).max() < net * np.abs(F).sum()
 
 
+@pytest.mark.parametrize("frame", ["axis", "spheres"])
 @pytest.mark.parametrize("delta", [0.02, 0.1, 0.3])
-def test_dmt_load_between_meshed_spheres(delta):
+def test_dmt_load_between_meshed_spheres(delta, frame):
     R, w, h = 5.0, 0.3, 0.05
-    F, na, st = _force_on_b(642, R, delta, w, h)
+    F, na, st = _force_on_b(642, R, delta, w, h, frame)
     Rh = R / 2
     ref = 4 / 3 * EH * math.sqrt(Rh) * delta ** 1.5 - 2 * math.pi * Rh * w
     assert F[na:, 2].sum() == pytest.approx(ref, rel=0.04)
@@ -155,9 +160,13 @@ def flat_sheet(ell, L, up, rot=0.0, shift=(0.0, 0.0)):
     return np.c_[P, np.zeros(len(P))], (F if up else F[:, ::-1].copy())
 
 
-def work_of_separation(ell, seed, w=0.5, h=0.05, E_cc=100.0, R_max=6.0, n=240):
+SHEET_AXIS = np.array([[0.0, 0.0, 0.0], [0.0, 0.0, 1.0]])   # "centroids" of sheets A below B: the frame +z
+
+
+def work_of_separation(ell, seed, w=0.5, h=0.05, E_cc=100.0, R_max=6.0, n=240, frame="axis"):
     """W/(w·area): sheet A (4 × 4 µm, facing +z) under a larger sheet B (facing −z) pulled from
-    the equilibrium separation to beyond the range; also returns the equilibrium separation."""
+    the equilibrium separation to beyond the range; also returns the equilibrium separation.
+    frame "axis": pair frames along +z (open sheets have no meaningful centroids)."""
     rng = np.random.default_rng(seed)
     xa, fa = flat_sheet(ell, 4.0, True)
     xb, fb = flat_sheet(ell, 4.0 + 6 * ell, False, rng.uniform(0, 2 * np.pi), rng.uniform(-ell, ell, 2))
@@ -171,7 +180,8 @@ def work_of_separation(ell, seed, w=0.5, h=0.05, E_cc=100.0, R_max=6.0, n=240):
         kap = triangle_curvature(x, faces)
         F = np.zeros_like(x)
         cell_contact(x, faces, body, kap, find_pairs(x, faces, body, h + 0.1), [E_cc, E_cc],
-                     [1 / 3, 1 / 3], w, h, F=F, kappa_min=1e-3, kappa_rep=1 / R_max, md_mode="local")
+                     [1 / 3, 1 / 3], w, h, F=F, kappa_min=1e-3, kappa_rep=1 / R_max, md_mode="local",
+                     centroids=SHEET_AXIS if frame == "axis" else None)
         Fz[k] = F[: len(xa), 2].sum()              # > 0: A pulled towards B
     k = np.nonzero((Fz[:-1] <= 0) & (Fz[1:] > 0))[0][-1]
     s_eq = s[k] - Fz[k] * (s[k + 1] - s[k]) / (Fz[k + 1] - Fz[k])
@@ -180,10 +190,11 @@ def work_of_separation(ell, seed, w=0.5, h=0.05, E_cc=100.0, R_max=6.0, n=240):
 
 
 @pytest.mark.parametrize("ell", [0.9, 0.45, pytest.param(0.23, marks=pytest.mark.slow)])
-def test_flat_patch_work_of_separation_is_w(ell):
+@pytest.mark.parametrize("frame", ["axis", "spheres"])
+def test_flat_patch_work_of_separation_is_w(ell, frame):
     h = max(0.05, 0.25 * ell)
     for seed in range(2):
-        W, s_eq = work_of_separation(ell, seed, h=h)
+        W, s_eq = work_of_separation(ell, seed, h=h, frame=frame)
         assert W == pytest.approx(1.0, abs=0.02), (ell, seed, s_eq)
         assert abs(s_eq) < 0.5 * h                  # the sheets barely interpenetrate
 
@@ -200,7 +211,7 @@ def _term_and_reference(x, cells, cfg, margin):
     pairs = find_pairs(x, term.faces, term.face_body, margin)
     Fm, _ = cell_contact_forces(x, term.faces, term.face_body, kap, pairs, term.E_body, term.nu_body,
                                 term.w, term.h, md_mode="local", kappa_min=term.kappa_min,
-                                kappa_rep=term.kappa_rep)
+                                kappa_rep=term.kappa_rep, centroids=term.centroids(x))
     remove_rigid_residual(x, Fm)              # as the term does
     return term, kap, F, Fm
 
@@ -237,7 +248,7 @@ def test_term_search_reaches_the_caps_of_the_rounded_triangles():
     pairs = find_pairs(x, term.faces, term.face_body, h + term.GUARD)
     near, _ = cell_contact_forces(x, term.faces, term.face_body, kap, pairs, term.E_body, term.nu_body,
                                   term.w, h, md_mode="local", kappa_min=term.kappa_min,
-                                  kappa_rep=term.kappa_rep)
+                                  kappa_rep=term.kappa_rep, centroids=term.centroids(x))
     assert np.abs(near - ref).max() > 1e-3 * scale
 
 
@@ -325,3 +336,39 @@ def test_sloping_zone_pulls_the_contact_line_with_its_line_force(ell):
         ref = wedge_line_force(w, h, g0, Y)
         assert F[:, 0].sum() == pytest.approx(ref, rel=tol), math.degrees(beta)
         assert abs(F[:, 1].sum()) < 3e-3 * ref       # the kink cuts the rows unevenly
+
+
+def peel_line_force_on_A(ell, beta, frame, w=0.5, h=0.4, g0=0.05, L=8.0):
+    """In-plane force on sheet A of a symmetric peel, over its reference: A (facing −z) at g0/2
+    and B (facing +z, another lattice) at −g0/2 for x ≤ 0, both rising away from each other at
+    angle β beyond x = 0, the geometry of a doublet's contact line. The zone (g < h − g_r/2)
+    raises A by (h − g_r/2 − g0)/2, so its traction along A's normals pulls A's line with half
+    of :func:`wedge_line_force`."""
+    rng = np.random.default_rng(1)
+    tb = math.tan(beta)
+    xa, fa = flat_sheet(ell, L, False)
+    xa[:, 2] = g0 / 2 + np.maximum(xa[:, 0], 0.0) * tb
+    xb, fb = flat_sheet(ell, L + 6 * ell, True, rng.uniform(0, 2 * np.pi), rng.uniform(-ell, ell, 2))
+    xb[:, 2] = -g0 / 2 - np.maximum(xb[:, 0], 0.0) * tb
+    hrow = ell * math.sqrt(3) / 2
+    Y = int(L / hrow) * hrow
+    x = np.vstack([xa, xb])
+    faces = np.vstack([fa, fb + len(xa)])
+    body = np.repeat(np.array([0, 1], np.int64), [len(fa), len(fb)])
+    F = np.zeros_like(x)
+    cen = np.array([[0.0, 0.0, 1.0], [0.0, 0.0, 0.0]]) if frame == "axis" else None   # A above B
+    cell_contact(x, faces, body, triangle_curvature(x, faces), find_pairs(x, faces, body, h + 0.5),
+                 [100.0, 100.0], [1 / 3, 1 / 3], w, h, F=F, kappa_min=1e-3, kappa_rep=1 / 6, md_mode="local",
+                 centroids=cen)
+    return F[: len(xa), 0].sum() / (0.5 * wedge_line_force(w, h, g0, Y))
+
+
+@pytest.mark.parametrize("ell, betas", [(0.3, (10, 20, 30)), (0.6, (10, 20))])
+def test_a_symmetric_peel_pulls_its_contact_line_with_young_dupre_force(ell, betas):
+    """Two sheets leaving a flat contact symmetrically, as at a doublet's contact line: in the
+    axis frame the zone's in-plane pull on each sheet is its line force within 3 %. In the
+    curvature spheres' frames the two kink triangles' centres tilt each pair's frame, the
+    projections of a triangle's pairs no longer tile it, and the pull was 0.77–0.80 of it at
+    20–30° (ℓ = 0.3 µm; docs/validation.md: the cause of the receding steep contacts)."""
+    for deg in betas:
+        assert peel_line_force_on_A(ell, math.radians(deg), "axis") == pytest.approx(1.0, abs=0.03), deg
