@@ -238,3 +238,26 @@ def test_adaptive_step_grows_in_smooth_motion_and_stays_within_its_range():
     before = sim.dt
     st = sim.step(sim.step(st))
     assert sim.dt < before and sim.error > sim.dx_tol
+
+
+def test_adaptive_step_backs_off_a_mode_beyond_its_explicit_limit():
+    """Near an equilibrium the error estimate ½·Δt·|Δv| stays below dx_tol while a mode with
+    Δt·k/ζ > 2 flips sign every step (quasi-static MA points ended as period-2 "divergences" at
+    0.001 µm/s): the adaptive step halves and caps Δt on a reversal streak, so the mode decays
+    and the cap settles below its limit 2ζ/k. Without the back-off the node was still at 1e-5 µm
+    after 400 steps."""
+    from cellshell.solver.integrate import Simulation, State
+
+    k = 1.0     # nN/µm, friction ζ = 1 nN·s/µm: explicit limit Δt < 2 s
+
+    class Spring:
+        def add(self, x, F, fb, t):
+            fb.diag[:] = np.eye(3)
+            F -= k * x
+
+    sim = Simulation([Spring()], dt=0.1, adaptive=True, dx_tol=1e-4, dt_min=1e-3, dt_max=3.0, F_res=1e-14)
+    st = State(np.full((1, 3), 1e-3), np.zeros((1, 3)))
+    for _ in range(400):
+        st = sim.step(st)
+    assert np.abs(st.x).max() < 1e-10
+    assert sim.dt_cap < 2.0

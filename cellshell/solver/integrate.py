@@ -32,7 +32,12 @@ Adaptive step (``adaptive``). The local error of the step that led to x_n is est
 difference from the trapezoidal step, e_n = ½·Δt_{n−1}·max_i |v_n,i − v_{n−1,i}| (µm), and the
 next step is Δt_{n+1} = Δt_n·clip(0.9·√(dx_tol/e_n), ½, 2), kept within [dt_min, dt_max]
 (error-per-step control without rejection: the implicit step stays stable when an estimate
-comes late, and a protocol's load follows the step actually taken, ``State.dt``).
+comes late, and a protocol's load follows the step actually taken, ``State.dt``). The error
+estimate does not see instability near an equilibrium: there a mode beyond its explicit limit
+(Δt·k/ζ > 2; Δt_max = 50 ms is above 2/120 s) flips sign at an amplitude far below dx_tol, and
+quasi-static MA points ended as period-2 "divergences" at 0.001 µm/s. So an adaptive step that
+reverses the velocity field for ``BACKOFF_STEPS`` steps in a row halves Δt and caps it there;
+the cap grows by ``CAP_GROWTH`` per step. Only a reversal streak at dt_min is a divergence.
 """
 
 from __future__ import annotations
@@ -49,6 +54,8 @@ from cellshell.solver.pcg import pcg
 
 
 CHATTER_STEPS = 50   # consecutive velocity reversals that count as a period-2 oscillation
+BACKOFF_STEPS = 5    # adaptive: consecutive reversals that halve and cap the step
+CAP_GROWTH = 1.01    # adaptive: growth per step of the step's stability cap
 
 
 @njit
@@ -138,6 +145,7 @@ class Simulation:
     timings: dict = field(default_factory=lambda: {"forces": 0.0, "pcg": 0.0}, repr=False)
     reversals: int = field(default=0, repr=False)
     error: float = field(default=0.0, repr=False)
+    dt_cap: float = field(default=float("inf"), repr=False)
 
     def friction_builder(self, n_nodes: int) -> FrictionBuilder:
         """An empty builder for this step: Δt, and whether the cell terms are implicit."""
@@ -189,13 +197,17 @@ class Simulation:
             return
         self.error = err = 0.5 * state.dt * float(np.sqrt(((v - state.v) ** 2).sum(axis=1)).max())
         factor = 2.0 if err <= 0.0 else min(2.0, max(0.5, 0.9 * np.sqrt(self.dx_tol / err)))
-        self.dt = min(self.dt_max, max(self.dt_min, self.dt * factor))
+        self.dt_cap *= CAP_GROWTH
+        self.dt = min(self.dt_max, self.dt_cap, max(self.dt_min, self.dt * factor))
 
     def _check_reversal(self, v: np.ndarray, state: State, vmax: float) -> None:
         """Count consecutive steps whose velocity field reverses; raise after CHATTER_STEPS."""
         if state.v.shape == v.shape:
             dot, vv, pp = _dot_norms(v, state.v)
             self.reversals = self.reversals + 1 if dot < -0.5 * np.sqrt(vv * pp) else 0
+        if self.adaptive and self.reversals >= BACKOFF_STEPS and self.dt > self.dt_min:
+            self.dt = self.dt_cap = max(self.dt_min, 0.5 * self.dt)     # a mode beyond its explicit limit
+            self.reversals = 0
         if self.reversals >= CHATTER_STEPS:
             raise Diverged(f"period-2 oscillation: the velocities reversed at every step for {CHATTER_STEPS} "
                            f"steps (max speed {vmax:.3g} µm/s) at t = {state.t:.4g} s; solver.dt = "
