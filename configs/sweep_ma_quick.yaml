@@ -4,6 +4,7 @@
 experiment: ma
 base: ma_quick.yaml                # Table S1 physics, 642 vertices
 set:
+  solver.method: quasistatic       # P_c free of the ramp rate (-s solver.method=dynamic: the paper's ramp)
   solver.adaptive: true            # Δt from the error estimate (P_c within 0.5 % of Table S1's fixed Δt)
 axes:
   cell.E_c:   {start: 5,    stop: 35,   num: 4}    # kPa
