@@ -24,9 +24,9 @@ from cellshell.config import load_config
 from cellshell.experiments.adhere import adhere
 from cellshell.experiments.measure import apparent_contact
 from cellshell.theory import R_c_truncated_spheres
+from contact_convergence import LIQUID    # the liquid doublet of the convergence benchmark
 
-LIQUID = ["cell.E_c=0.01", "cell.K=100", "cell.gamma=0.4", "solver.dt=0.5 ms", "mesh.tangential_stiffness=0.4",
-          "solver.method=quasistatic", "adhere.window=5", "adhere.steady_rate=1e-3"]
+SETTINGS = ["solver.method=quasistatic", "adhere.window=5", "adhere.steady_rate=1e-3"]
 
 
 def ray_gaps(pts, axis, xb, faces_b):
@@ -57,7 +57,7 @@ def main() -> None:
     ap.add_argument("--time", type=float, default=60.0, help="s of quasi-static adhesion")
     ap.add_argument("-s", "--set", action="append", default=[], help="extra config override")
     args = ap.parse_args()
-    cfg = load_config("configs/adhere_quick.yaml", LIQUID + [
+    cfg = load_config("configs/adhere_quick.yaml", LIQUID + SETTINGS + [
         f"mesh.vertices={args.vertices}", f"contact.w={0.4 * args.ratio}", f"adhere.max_time={args.time}",
         f"solver.equilibrium_time={args.time}"] + args.set)
     (a, b), contact, end, _ = adhere(cfg)

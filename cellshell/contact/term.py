@@ -210,7 +210,7 @@ class CellCellContact:
 
     def centroids(self, x) -> np.ndarray:
         """(n_cells, 3) µm: each cell's node centroid, whose lines give the axis frame."""
-        return np.array([x[c.nodes].mean(axis=0) for c in self.cells])
+        return np.array([c.centroid(x) for c in self.cells])
 
     def contact_area(self, cell) -> float:
         """A_c of one cell: the sum of its nodes' contact areas (µm²)."""

@@ -15,16 +15,15 @@ shared (with the liquid drag S20 and the walls, through A_i and ∂V/∂x):
 
 The arithmetic is that of the per-term kernels up to rounding (a multiplication by a reciprocal
 in place of some divisions, the hinge normals from the faces' own vertex order, ∂V/∂x summed
-before its factor 1/6): the forces agree with :func:`cortex_forces_reference`, the kernel this
-one replaced, to ~1e-15 relative, the velocities of the step to ~1e-14. Two things are kept as
+before its factor 1/6): the forces agree with the kernel this one replaced (kept as the baseline
+of benchmarks/bench_step.py) to ~1e-15 relative, the velocities of the step to ~1e-14. Two things are kept as
 they were because the velocities are sensitive to them: the tension forces are summed into F
 face by face in face order, and ∂V/∂x in absolute coordinates (tension and pressure nearly
 cancel at every node, and the free cell's rigid-body modes, resisted by the liquid drag alone,
 turn force differences of 1e-14 into velocity differences of 1e-12). The index arrays are
 unsigned and x, F, ∂V/∂x read as flat arrays: numba then indexes without its negative-index
 wraparound and stride arithmetic. tests/test_mechanics.py checks the kernel against the sum of
-the separate terms; :func:`cortex_forces_reference` is kept as the baseline of
-benchmarks/bench_step.py.
+the separate terms.
 """
 
 from __future__ import annotations
@@ -32,10 +31,7 @@ from __future__ import annotations
 import numpy as np
 
 from cellshell._numba import njit
-from cellshell.mechanics.bending import bending_energy_forces
-from cellshell.mechanics.springs import spring_energy_forces
-from cellshell.mesh.geometry import add_mixed_area
-from cellshell.mesh.vec import cross, dot, sub
+from cellshell.mesh.vec import cross, dot
 
 
 @njit(inline="always")
@@ -263,63 +259,3 @@ def hinge_corners(faces: np.ndarray, hinges: np.ndarray, edge_faces: np.ndarray)
             raise ValueError("a hinge's node c1 is not a corner of its face")
         out[:, s] = 3 * f + c
     return out
-
-
-@njit
-def cortex_forces_reference(x, faces, edges, d0, k_s, hinges, cos0, sin0, k_b, gamma, P0, K, V_star,
-                            lambda_l, node_lo, node_hi, F, diag, A, gV):
-    """The kernel :func:`cortex_forces` replaced, with the per-term arithmetic (kept as the
-    baseline of benchmarks/bench_step.py). Same outputs; springs and hinges from their own
-    kernels (:func:`spring_energy_forces`, :func:`bending_energy_forces`)."""
-    for i in range(node_lo, node_hi):
-        A[i] = 0.0
-        gV[i, 0] = 0.0
-        gV[i, 1] = 0.0
-        gV[i, 2] = 0.0
-    # faces: area, area gradient (tension), volume and its gradient, mixed areas
-    area = 0.0
-    vol6 = 0.0
-    for f in range(faces.shape[0]):
-        i0, i1, i2 = faces[f, 0], faces[f, 1], faces[f, 2]
-        e01 = sub(x, i1, i0)
-        e02 = sub(x, i2, i0)
-        e12 = sub(x, i2, i1)
-        cr = cross(e01, e02)
-        twoA = np.sqrt(dot(cr, cr))
-        area += 0.5 * twoA
-        nx, ny, nz = cr[0] / twoA, cr[1] / twoA, cr[2] / twoA
-        # tension: F_i −= γ·½ n × (x_k − x_j) for the cycle (i, j, k)
-        g = 0.5 * gamma
-        for (i, ex, ey, ez) in ((i0, e12[0], e12[1], e12[2]),
-                                (i1, -e02[0], -e02[1], -e02[2]),
-                                (i2, e01[0], e01[1], e01[2])):
-            F[i, 0] -= g * (ny * ez - nz * ey)
-            F[i, 1] -= g * (nz * ex - nx * ez)
-            F[i, 2] -= g * (nx * ey - ny * ex)
-        # volume gradient: (x_j × x_k)/6
-        a = (x[i0, 0], x[i0, 1], x[i0, 2])
-        b = (x[i1, 0], x[i1, 1], x[i1, 2])
-        c = (x[i2, 0], x[i2, 1], x[i2, 2])
-        bc = cross(b, c)
-        ca = cross(c, a)
-        ab = cross(a, b)
-        vol6 += dot(a, bc)
-        for s in range(3):
-            gV[i0, s] += bc[s] / 6.0
-            gV[i1, s] += ca[s] / 6.0
-            gV[i2, s] += ab[s] / 6.0
-        add_mixed_area(A, i0, i1, i2, e01, e02, e12, twoA)
-    V = vol6 / 6.0
-    P = P0 - K * (V - V_star) / V_star
-    for i in range(node_lo, node_hi):
-        F[i, 0] += P * gV[i, 0]
-        F[i, 1] += P * gV[i, 1]
-        F[i, 2] += P * gV[i, 2]
-        d = lambda_l * A[i]
-        diag[i, 0, 0] += d
-        diag[i, 1, 1] += d
-        diag[i, 2, 2] += d
-    E_p = -P0 * V + 0.5 * K * (V - V_star) ** 2 / V_star
-    E_s = spring_energy_forces(x, edges, d0, k_s, F)
-    E_b = bending_energy_forces(x, hinges, cos0, sin0, k_b, F)
-    return E_s, E_b, gamma * area, E_p, V

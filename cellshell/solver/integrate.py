@@ -75,7 +75,7 @@ def _dot_norms(a, b):
 @njit
 def _max_norm2(a):
     """(max_i |a_i|², all finite) of an (N, 3) array in one pass: the step's checks, without
-    numpy's temporaries (263 → 29 µs per step at 2562 vertices)."""
+    numpy's temporaries."""
     m = 0.0
     finite = True
     for i in range(a.shape[0]):
@@ -195,13 +195,14 @@ class Simulation:
         """Choose the next step from the local error of the step that led to ``state``."""
         if state.dt <= 0.0 or state.v.shape != v.shape:
             return
-        self.error = err = 0.5 * state.dt * float(np.sqrt(((v - state.v) ** 2).sum(axis=1)).max())
+        self.error = err = 0.5 * state.dt * float(np.sqrt(_max_norm2(v - state.v)[0]))
         factor = 2.0 if err <= 0.0 else min(2.0, max(0.5, 0.9 * np.sqrt(self.dx_tol / err)))
         self.dt_cap *= CAP_GROWTH
         self.dt = min(self.dt_max, self.dt_cap, max(self.dt_min, self.dt * factor))
 
     def _check_reversal(self, v: np.ndarray, state: State, vmax: float) -> None:
-        """Count consecutive steps whose velocity field reverses; raise after CHATTER_STEPS."""
+        """Count consecutive steps whose velocity field reverses: adaptive, halve and cap Δt after
+        BACKOFF_STEPS (above dt_min); raise after CHATTER_STEPS."""
         if state.v.shape == v.shape:
             dot, vv, pp = _dot_norms(v, state.v)
             self.reversals = self.reversals + 1 if dot < -0.5 * np.sqrt(vv * pp) else 0

@@ -693,6 +693,15 @@ def _is_diagonal(diag):
 
 
 @njit(inline="always")
+def _store_absmax(r, i, r0, r1, r2, res):
+    """r[i] = (r0, r1, r2); returns max(res, |r0|, |r1|, |r2|) (the CG's max-norm residual)."""
+    r[i, 0] = r0
+    r[i, 1] = r1
+    r[i, 2] = r2
+    return max(res, abs(r0), abs(r1), abs(r2))
+
+
+@njit(inline="always")
 def _block_product(M, Mc, dd, i, v0, v1, v2):
     """M_i·v; with dd (M_i diagonal, exact zeros off it) the diagonal products alone, from the
     compact diagonals Mc (n, 3): the same numbers (a product with +0 adds nothing; only the sign
@@ -755,21 +764,7 @@ def _pcg_rows(diag, ptr, nbr, cval, lr_u, lr_c, lr_lo, lr_hi, b, v0, tol, max_it
             a0 += s * u[i, 0]
             a1 += s * u[i, 1]
             a2 += s * u[i, 2]
-        r0 = b[i, 0] - a0
-        r1 = b[i, 1] - a1
-        r2 = b[i, 2] - a2
-        r[i, 0] = r0
-        r[i, 1] = r1
-        r[i, 2] = r2
-        e = abs(r0)
-        if e > res:
-            res = e
-        e = abs(r1)
-        if e > res:
-            res = e
-        e = abs(r2)
-        if e > res:
-            res = e
+        res = _store_absmax(r, i, b[i, 0] - a0, b[i, 1] - a1, b[i, 2] - a2, res)
     if res < tol:
         return v, 0, res
     # block Jacobi: M_i⁻¹ by cofactors (:func:`_invert_row`; diagonal: its three diagonal entries)
@@ -841,18 +836,7 @@ def _pcg_rows(diag, ptr, nbr, cval, lr_u, lr_c, lr_lo, lr_hi, b, v0, tol, max_it
             r0 = r[i, 0] - alpha * q[i, 0]
             r1 = r[i, 1] - alpha * q[i, 1]
             r2 = r[i, 2] - alpha * q[i, 2]
-            r[i, 0] = r0
-            r[i, 1] = r1
-            r[i, 2] = r2
-            e = abs(r0)
-            if e > res:
-                res = e
-            e = abs(r1)
-            if e > res:
-                res = e
-            e = abs(r2)
-            if e > res:
-                res = e
+            res = _store_absmax(r, i, r0, r1, r2, res)
             z0, z1, z2 = _block_product(Minv, Mc, dd, i, r0, r1, r2)
             z[i, 0] = z0
             z[i, 1] = z1
