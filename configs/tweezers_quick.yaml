@@ -1,4 +1,4 @@
-# Quick variant of tweezers.yaml (642 vertices, one orientation, the paper's w_cb, two forces).
+# Quick variant of tweezers.yaml (642 vertices, one orientation, a fixed w_cb, two forces).
 # Fig. 5, Table S4: optical tweezers. A Table 1 cell (R = 7 µm) spreads on a 10 × 10 µm adhesive
 # patch (w_c = 0.8 nN/µm) of a non-adhesive rigid plane, its cortex's elastic stresses are relaxed,
 # a rigid bead (R_b = 1.8 µm) adheres at its side with w_cb tuned to the contact radius
@@ -38,7 +38,7 @@ tweezers:
   lambda_n_b: 0.2     # kPa·s/µm, normal cell-bead friction (Table S4)
   lambda_t_b: 0.2     # kPa·s/µm, tangential cell-bead friction (Table S4)
   k_trap: 1.0         # nN/µm, optical trap across the pull (holds the bead sideways; 1 pN/nm)
-  w_cb: 0.517         # nN/µm, the paper's calibrated value
+  w_cb: 0.2           # nN/µm, near this contact law's calibrated value (2562: 0.196); the paper's 0.517 belongs to its sphere model and wraps the bead here
   calibrate: false    # use w_cb as given (calibrating costs a bead adhesion per trial)
   a_c: 1.59           # µm, target cell-bead contact radius (experiment)
   a_c_rtol: 0.02      # accepted relative deviation of the mean a_c

@@ -8,10 +8,8 @@ from cellshell.config import load_config
 from cellshell.experiments import run_experiment
 from cellshell.theory import R_c_truncated_spheres
 
-# liquid limit at 642 vertices: the apparent contact radius at equilibrium against the sharp
-# truncated spheres; 3 % is the issue's bound for 2562 vertices, met at 29°; the steep contacts
-# stop 4.5 % (60°) and 7 % (76°) short on both meshes (docs/validation.md, "The pair frame")
-TOL_642 = {0.25: 0.03, 1.0: 0.05, 1.5: 0.08}
+# liquid limit: the apparent contact radius at equilibrium against the truncated spheres, with
+# the law's range h and sharp (docs/validation.md, "The caps at the contact line")
 
 
 def _adhere(w):
@@ -92,16 +90,13 @@ def test_a_window_longer_than_a_plateau_does_not_end_on_it():
     assert first_steady(20.0) > 13.0                    # waits for the next ring to settle
 
 
-# to the equilibrium (quasi-static: adaptive steps, on past the steady contact; 60 s at most):
-# R_c_app / sharp = 1.025 at 41 s (w/γ = 0.25), 0.963 and 0.940 at 60 s (1.0, 1.5), still
-# growing by 0.002 µm/s
-
-
-def _liquid(ratio, g=0.4):
+def _liquid(ratio, nv, g=0.4):
+    """R_c_app at the equilibrium of a liquid doublet (quasi-static, 150 s at most), and the
+    truncated spheres' R_c with the law's range h and sharp (h = 0)."""
     cfg = load_config("configs/adhere_quick.yaml", [
         "cell.E_c=0.01", "cell.K=100", f"cell.gamma={g}", f"contact.w={ratio * g}", "solver.adaptive=true",
-        f"mesh.tangential_stiffness={g}", "adhere.max_time=60", "adhere.window=5", "adhere.steady_rate=1e-3",
-        "solver.method=quasistatic"])
+        f"mesh.tangential_stiffness={g}", f"mesh.vertices={nv}", "adhere.max_time=150",
+        "solver.equilibrium_time=150", "adhere.window=5", "adhere.steady_rate=1e-3", "solver.method=quasistatic"])
     res = run_experiment("adhere", cfg)
     assert res.status.value == "ok", res.summary()            # settled
     v = res.values
@@ -109,22 +104,45 @@ def _liquid(ratio, g=0.4):
     return v["R_c_app"], float(R_c_truncated_spheres(R, w, g, v["h"])), float(R_c_truncated_spheres(R, w, g))
 
 
+RATIOS = (1.5, 1.0, 0.25)       # the longest first
+
+
 @pytest.fixture(scope="module")
-def liquid():
-    ratios = (1.0, 1.5, 0.25)
-    return dict(zip(ratios, Parallel(n_jobs=2)(delayed(_liquid)(r) for r in ratios)))
+def liquid642():
+    return dict(zip(RATIOS, Parallel(n_jobs=2)(delayed(_liquid)(r, 642) for r in RATIOS)))
+
+
+@pytest.fixture(scope="module")
+def liquid2562():
+    return dict(zip(RATIOS, Parallel(n_jobs=2)(delayed(_liquid)(r, 2562) for r in RATIOS)))
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("ratio", [0.25, 1.0, 1.5])
-def test_liquid_doublet_reaches_truncated_spheres(liquid, ratio):
+@pytest.mark.parametrize("ratio", RATIOS)
+def test_liquid_doublet_reaches_truncated_spheres(liquid642, ratio):
     """Two tension-only cells (E_c·t_c = 0.75 % of γ, bending negligible; their fluid meshes
     kept even by tangential springs, ``mesh.tangential_stiffness`` = γ) adhere, at equilibrium,
     to two truncated spheres with the Young–Dupré angle cos θ = 1 − w/(2γ) and conserved volume:
-    the apparent contact radius of the free surfaces (what the theory describes) within TOL_642.
-    At 60° and 76° this rests on the traction acting along each triangle's normal (with a
-    traction along the pair axis the zone's pull is lost) and on one pair frame per doublet
-    (``contact.frame: axis``; in the spheres' frames the contacts recede to 0.88 at 60°)."""
-    Rc, ref_h, ref_sharp = liquid[ratio]
+    the apparent contact radius of the free surfaces within 4 % at 642 vertices (measured
+    0.967–0.975) of the truncated spheres with the law's range h (its Dugdale zone's line
+    tension, ``R_c_truncated_spheres(h)``: + 8 % on the sharp limit at 29°, h = 0.9 µm), and
+    within 5 % of the sharp limit. At 60° and 76° this rests on the traction along each
+    triangle's normal, on one pair frame per doublet (``contact.frame: axis``) and on the
+    limited caps (``contact.cap_limit``; without them the contacts stop 4–6 % short)."""
+    Rc, ref_h, ref_sharp = liquid642[ratio]
     assert ref_h > ref_sharp
-    assert Rc == pytest.approx(ref_sharp, rel=TOL_642[ratio]), (Rc, ref_sharp, ref_h)
+    assert Rc == pytest.approx(ref_h, rel=0.04), (Rc, ref_h, ref_sharp)
+    assert Rc == pytest.approx(ref_sharp, rel=0.05), (Rc, ref_h, ref_sharp)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("ratio", RATIOS)
+def test_liquid_doublet_converges_to_truncated_spheres_at_2562_vertices(liquid642, liquid2562, ratio):
+    """The issue's bound at 2562 vertices (h = 0.45 µm): within 3 % of the truncated spheres
+    with the law's range h, closer to them than at 642 vertices (or within 1 %), and within 4 % of
+    the sharp limit, which R_c(h) approaches as h = ℓ shrinks (at 29° R_c(h) lies 4.3 % above it)."""
+    Rc, ref_h, ref_sharp = liquid2562[ratio]
+    assert Rc == pytest.approx(ref_h, rel=0.03), (Rc, ref_h, ref_sharp)
+    assert Rc == pytest.approx(ref_sharp, rel=0.04), (Rc, ref_h, ref_sharp)
+    Rc6, ref_h6, _ = liquid642[ratio]
+    assert abs(Rc / ref_h - 1) < max(abs(Rc6 / ref_h6 - 1), 0.01)

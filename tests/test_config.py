@@ -253,7 +253,8 @@ _CONFIGS = sorted((Path(__file__).resolve().parents[1] / "configs").glob("*.yaml
 
 # keys a quick variant may sample more coarsely than its full config
 SAMPLING_KEYS = [("compress", "forces"), ("compress", "rotations"), ("tweezers", "forces"),
-                 ("tweezers", "rotations"), ("tweezers", "calibrate"),    # quick: the paper's w_cb, uncalibrated
+                 ("tweezers", "rotations"), ("tweezers", "calibrate"),    # quick: uncalibrated, a fixed w_cb
+                 ("tweezers", "w_cb"),                                     # near the calibration's result
                  ("dpa", "forces")]
 
 

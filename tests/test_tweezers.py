@@ -183,8 +183,8 @@ def test_quick_tweezers_run_meets_eq3_and_balances_its_forces(quick):
 
 
 def test_calibration_run_reaches_its_target_contact_radius():
-    # 642 vertices give a_c ≈ 2.35 µm at the paper's w_cb; ask for 1.7 µm
-    cfg = load_config(QUICK, ["tweezers.calibrate=true", "tweezers.a_c=1.7", "tweezers.a_c_rtol=0.03",
+    # 642 vertices give a_c ≈ 3.1 µm at the paper's w_cb (the cell wraps the bead); ask for 1.7 µm
+    cfg = load_config(QUICK, ["tweezers.calibrate=true", "tweezers.w_cb=0.517", "tweezers.a_c=1.7", "tweezers.a_c_rtol=0.03",
                               "tweezers.forces=[0.1]"])
     res = run_experiment("tweezers", cfg)
     assert res.status == Status.ok, res.message

@@ -26,6 +26,7 @@ import numpy as np
 from cellshell._numba import njit
 
 MAXV = 96          # vertex capacity of 2D polygon buffers (tri ∩ tri ≤ 6, then ∩ NGON)
+LIMIT_RINGS = 2    # vertex rings over which the cap curvature is limited (triangle_curvature)
 NGON = 32          # sides of the polygon standing in for the circles r = a and r = c
 
 
@@ -63,17 +64,23 @@ def _vertex_normals_masked(x, faces, fmask):
 
 
 @njit
-def _triangle_curvature(x, faces, need):
-    """κ of the faces with need[f] (NaN elsewhere); vertex normals from the faces that touch a
-    vertex of a needed face, which is all the faces around those vertices."""
-    vmask = np.zeros(x.shape[0], np.bool_)
+def _vertex_ring(faces, nv, need):
+    """need extended to every face that shares a vertex with a needed face."""
+    vmask = np.zeros(nv, np.bool_)
     for f in range(faces.shape[0]):
         if need[f]:
             vmask[faces[f, 0]] = vmask[faces[f, 1]] = vmask[faces[f, 2]] = True
-    fmask = np.empty(faces.shape[0], np.bool_)
+    out = np.empty(faces.shape[0], np.bool_)
     for f in range(faces.shape[0]):
-        fmask[f] = vmask[faces[f, 0]] or vmask[faces[f, 1]] or vmask[faces[f, 2]]
-    vn = _vertex_normals_masked(x, faces, fmask)
+        out[f] = vmask[faces[f, 0]] or vmask[faces[f, 1]] or vmask[faces[f, 2]]
+    return out
+
+
+@njit
+def _triangle_curvature(x, faces, need):
+    """κ of the faces with need[f] (NaN elsewhere); vertex normals from the faces that touch a
+    vertex of a needed face, which is all the faces around those vertices."""
+    vn = _vertex_normals_masked(x, faces, _vertex_ring(faces, x.shape[0], need))
     kap = np.full(faces.shape[0], np.nan)
     M = np.empty((3, 3))
     k = np.empty(3)
@@ -116,11 +123,59 @@ def _triangle_curvature(x, faces, need):
     return kap
 
 
-def triangle_curvature(x, faces, only=None) -> np.ndarray:
+@njit
+def _ring_min(faces, nv, a):
+    """Per face, the least a over the faces sharing a vertex with it (NaN entries ignored)."""
+    lo = np.full(nv, np.inf)
+    for f in range(faces.shape[0]):
+        if a[f] == a[f]:
+            for s in range(3):
+                lo[faces[f, s]] = min(lo[faces[f, s]], a[f])
+    out = np.empty(faces.shape[0])
+    for f in range(faces.shape[0]):
+        out[f] = min(lo[faces[f, 0]], lo[faces[f, 1]], lo[faces[f, 2]])
+    return out
+
+
+@njit
+def _limit_curvature(faces, nv, kappa, c, rings):
+    """κ limited to c times the least |κ| of one sign within ``rings`` vertex rings, 0 where
+    a face of the other sign is among them; NaN stays NaN."""
+    pos = np.where(kappa > 0.0, kappa, 0.0)
+    neg = np.where(kappa < 0.0, -kappa, 0.0)
+    for f in range(len(kappa)):
+        if not kappa[f] == kappa[f]:
+            pos[f] = neg[f] = np.nan
+    for _ in range(rings):
+        pos = _ring_min(faces, nv, pos)
+        neg = _ring_min(faces, nv, neg)
+    out = kappa.copy()
+    for f in range(len(kappa)):
+        k = kappa[f]
+        if k > 0.0:
+            out[f] = min(k, c * pos[f])
+        elif k < 0.0:
+            out[f] = -min(-k, c * neg[f])
+    return out
+
+
+def triangle_curvature(x, faces, only=None, limit=0.0) -> np.ndarray:
     """Signed curvature κ (F,) 1/µm of each triangle's encompassing sphere (> 0 convex).
 
     x (N, 3) µm, faces (F, 3) int64 counter-clockwise from outside. ``only`` (face indices,
-    any shape) restricts the work to those faces (the contact candidates); the others are NaN."""
+    any shape) restricts the work to those faces (the contact candidates); the others are NaN.
+
+    ``limit`` c > 0: the limited curvature of the local law's rounded triangles
+    (``contact.cap_limit``, docs/design.md), with ``edge_faces`` (E, 2) the faces of each edge:
+    κ at most c times the least hinge curvature k_e of the face's three edges (the turn of the
+    face normals across the edge over the circumcentres' distance), and 0 if one of them has the
+    other sign. A smooth surface keeps its κ (its k_e lie within a factor c = 2 of κ); at a kink
+    (the contact line of a flattened contact), where the smeared vertex normals turn the slope
+    jump into a large κ, the faces on the flat side take 0 and those across the line at most c
+    times the free surface's, so that a rounded triangle does not bulge beyond what its
+    neighbours support (as a slope limiter keeps a reconstruction from overshooting at a
+    jump). 0 = none.
+    """
     x = np.ascontiguousarray(x, dtype=np.float64)
     faces = np.ascontiguousarray(faces, dtype=np.int64)
     if only is None:
@@ -128,7 +183,14 @@ def triangle_curvature(x, faces, only=None) -> np.ndarray:
     else:
         need = np.zeros(len(faces), np.bool_)
         need[np.asarray(only, dtype=np.int64).ravel()] = True
-    return _triangle_curvature(x, faces, need)
+    if not limit > 0.0:
+        return _triangle_curvature(x, faces, need)
+    wide = need
+    for _ in range(LIMIT_RINGS):
+        wide = _vertex_ring(faces, len(x), wide)
+    kap = _limit_curvature(faces, len(x), _triangle_curvature(x, faces, wide), float(limit), LIMIT_RINGS)
+    kap[~need] = np.nan
+    return kap
 
 
 @njit

@@ -64,7 +64,7 @@ import math
 import numpy as np
 
 from cellshell._numba import njit
-from cellshell.contact.polygon import affine_bary, edge_frame, edge_splits, subtended_angle
+from cellshell.contact.polygon import affine_bary, edge_frame, edge_splits, polygon_min_r2, subtended_angle
 from cellshell.contact.quadrature import GL8_W, GL8_X
 from cellshell.contact.slots import ABS1, AREA, AREA1, LOAD, P1, STIFF
 
@@ -253,8 +253,8 @@ def integrate_local(Q, nQ, delta, R, Rs, E, sig0, h, g_r, T1, T2, res, sign, wk)
     br[2] = 2.0 * R * (delta + (0.5 * h if sig0 > 0.0 else 0.0))
     br[3] = 2.0 * R * (delta + h - 0.5 * g_r)
     u_out = br[3]
-    if u_out <= 0.0:
-        return
+    if u_out <= 0.0 or polygon_min_r2(Q, nQ) >= u_out:
+        return          # the whole polygon lies where the law is zero: exactly nothing to add
     c = E / (math.pi * math.sqrt(Rs))
     d15 = delta * math.sqrt(delta) if delta > 0.0 else 0.0
     sd = math.sqrt(delta) if delta > 0.0 else 0.0

@@ -153,6 +153,26 @@ def edge_frame(Q, nQ, e):
 
 
 @njit
+def polygon_min_r2(Q, nQ):
+    """Least squared distance (µm²) from the origin to the convex CCW polygon Q[:nQ] (0 if the
+    origin lies inside)."""
+    inside = True
+    m = math.inf
+    for e in range(nQ):
+        px, py = Q[e, 0], Q[e, 1]
+        dx = Q[(e + 1) % nQ, 0] - px
+        dy = Q[(e + 1) % nQ, 1] - py
+        if dx * py - dy * px > 0.0:        # the origin lies right of the CCW edge: outside
+            inside = False
+        d2 = dx * dx + dy * dy
+        t = -(px * dx + py * dy) / d2 if d2 > 0.0 else 0.0
+        t = 0.0 if t < 0.0 else (1.0 if t > 1.0 else t)
+        qx, qy = px + t * dx, py + t * dy
+        m = min(m, qx * qx + qy * qy)
+    return 0.0 if inside else m
+
+
+@njit
 def subtended_angle(px, py, dx, dy, t0, t1):
     """Signed angle at the origin subtended by the piece t ∈ [t0, t1] of y(t) = p + t·d
     (= h∫dl/r² over the piece)."""

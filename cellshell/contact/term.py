@@ -123,7 +123,7 @@ class CellCellContact:
     def __init__(self, cells, E_cc: float, nu_cc: float, w: float, h0: float, lambda_n: float,
                  lambda_t: float, skin: float = 0.1, md_mode: str = "geometric", overlap: float = 0.5,
                  R_max: float = 1e3, quadrature: str = "exact", h0_edge: float = 0.0,
-                 implicit: bool = False, frame: str = "axis"):
+                 implicit: bool = False, frame: str = "axis", limit: float = 2.0):
         self.cells = cells
         self.faces = np.ascontiguousarray(np.concatenate([c.faces for c in cells]))
         self.face_body = np.concatenate([np.full(len(c.faces), b, np.int64) for b, c in enumerate(cells)])
@@ -143,6 +143,7 @@ class CellCellContact:
         if frame not in ("axis", "spheres"):
             raise ValueError(f"frame must be 'axis' or 'spheres', not {frame!r}")
         self.axis_frame = frame == "axis" and md_mode == "local"
+        self.limit = float(limit or 0.0) if md_mode == "local" else 0.0    # cap limit c (0 = none)
         # margin: the sphere model's discs reach triangles up to its spheres' overlap apart
         # (h0 + overlap); the local law's gap is that of the rounded triangles, whose caps reach
         # b beyond the flat ones, so it asks for h + 2·b_max (+ GUARD) at every step
@@ -162,7 +163,8 @@ class CellCellContact:
         return cls(cells, contact.E_cc, contact.nu_cc, contact.w, contact.h0, contact.lambda_n,
                    contact.lambda_t, contact.skin, md_mode="local" if local else "geometric",
                    R_max=R_max, quadrature=contact.quadrature, h0_edge=contact.h0_edge,
-                   implicit=contact.implicit, frame=contact.frame)
+                   implicit=contact.implicit, frame=contact.frame,
+                   limit=contact.cap_limit)
 
     def candidates(self, x):
         """(pairs (P, 2), κ (F,) 1/µm): the candidate face pairs and the curvatures they need
@@ -177,11 +179,11 @@ class CellCellContact:
         if self.md_mode == "local":
             det = self.detector
             if det.built_margin > 0.0 and not det.needs_rebuild(x, self.faces):
-                kappa = triangle_curvature(x, self.faces, only=det.faces_in_list)
+                kappa = triangle_curvature(x, self.faces, only=det.faces_in_list, limit=self.limit)
                 need = self.h + 2.0 * cap_height_max(x, self.faces, kappa, self.kappa_min) + self.GUARD
                 if need <= det.built_margin:
                     return det.pairs(x, self.faces, self.face_body, need), kappa
-            kappa = triangle_curvature(x, self.faces)
+            kappa = triangle_curvature(x, self.faces, limit=self.limit)
             need = self.h + 2.0 * cap_height_max(x, self.faces, kappa, self.kappa_min) + self.GUARD
             return det.pairs(x, self.faces, self.face_body, need), kappa
         pairs = self.detector.pairs(x, self.faces, self.face_body)
@@ -228,19 +230,20 @@ def plane_law(contact, cell, w: float) -> tuple[dict, float]:
     return dict(w_background=w, h0=h, lambda_n=contact.lambda_n, lambda_t=contact.lambda_t,
                 md_mode="local" if local else "geometric", quadrature=contact.quadrature,
                 kappa_min=1e-3 if local else 1.0 / R_max, kappa_rep=1.0 / R_max,
-                implicit=local and contact.implicit), h
+                implicit=local and contact.implicit, limit=contact.cap_limit), h
 
 
-def faces_within_reach(x, faces, d, reach: float, kappa_min: float, pre_margin: float):
+def faces_within_reach(x, faces, d, reach: float, kappa_min: float, pre_margin: float, limit: float = 0.0):
     """(face indices, κ (F,) 1/µm of those faces) of the faces whose distance d (F,) µm to a rigid
     wall is below its ``reach`` (µm) plus twice the largest cap height b of the nearby rounded
     triangles (+ GUARD): the candidates of a wall contact. Faces within reach + ``pre_margin``
-    are looked at first; if their caps reach beyond it (2b + GUARD > pre_margin) all faces are."""
+    are looked at first; if their caps reach beyond it (2b + GUARD > pre_margin) all faces are.
+    ``limit``: the cap limit c of :func:`triangle_curvature` (0 = none)."""
     near = np.flatnonzero(d < reach + pre_margin)
-    kappa = triangle_curvature(x, faces, only=near)
+    kappa = triangle_curvature(x, faces, only=near, limit=limit)
     b = cap_height_max(x, faces, kappa, kappa_min)
     if 2.0 * b + CellCellContact.GUARD > pre_margin:
-        kappa = triangle_curvature(x, faces)
+        kappa = triangle_curvature(x, faces, limit=limit)
         b = cap_height_max(x, faces, kappa, kappa_min)
         near = np.arange(len(faces))
     return near[d[near] < reach + 2.0 * b + CellCellContact.GUARD], kappa
@@ -287,7 +290,7 @@ class PlaneContact:
             pl.p0 = np.array(x[self.node], float)
         # faces whose nearest vertex lies within reach of the plane
         d = ((x - pl.p0) @ pl.nw)[self.faces].min(axis=1)
-        near, kappa = faces_within_reach(x, self.faces, d, pl.h0, pl.kappa_min, self.PRE_MARGIN)
+        near, kappa = faces_within_reach(x, self.faces, d, pl.h0, pl.kappa_min, self.PRE_MARGIN, pl.limit)
         Fc = np.zeros_like(F)
         self.node_area = np.zeros(len(x))
         normal = np.zeros((len(x), 3))
@@ -349,7 +352,7 @@ class BeadContact:
         # length: a face's points closest to the bead need not be its vertices)
         d = np.sqrt(((x[self.faces] - xb) ** 2).sum(axis=2)).min(axis=1) - bd.R
         near, kappa = faces_within_reach(x, self.faces, d, bd.h0 + 2.0 * self.edge_max, bd.kappa_min,
-                                         self.PRE_MARGIN)
+                                         self.PRE_MARGIN, bd.limit)
         Fc = np.zeros_like(F)
         self.node_area = np.zeros(len(x))
         normal = np.zeros((len(x), 3))

@@ -292,13 +292,16 @@ class Plane:
     :mod:`.local_law`, h0 is then its range h); quadrature "exact" | "gauss7" (see
     :mod:`.pairs`); implicit: the local law's normal stiffness joins the friction blocks
     times the step ``fric.dt`` (s, the linearly implicit contact) and kappa_rep 1/µm the
-    curvature floor of the repulsion (local law; 0 = none, kappa_min)."""
+    curvature floor of the repulsion (local law; 0 = none, kappa_min); limit: the cap limit c of
+    the local law's rounded triangles (``contact.cap_limit``, 0 = none; applied where κ is
+    computed, :func:`cellshell.contact.term.faces_within_reach`)."""
 
     def __init__(self, point, normal, patches=(), w_background=0.0, h0=0.05, lambda_n=0.0,
                  lambda_t=0.0, kappa_min=1e-3, md_mode="geometric", quadrature="exact",
-                 implicit=False, kappa_rep=0.0):
+                 implicit=False, kappa_rep=0.0, limit=0.0):
         self.mode = md_mode_code(md_mode)
         self.implicit, self.kappa_rep = bool(implicit), float(kappa_rep)
+        self.limit = float(limit or 0.0) if self.mode == MODE_LOCAL else 0.0
         self.quad = quadrature_code(quadrature)
         self.p0 = np.asarray(point, float).copy()
         nw = np.asarray(normal, float)
@@ -366,13 +369,14 @@ class Bead:
     """Rigid (or elastic) sphere of radius R µm centred at global node ``node``.
 
     E kPa (inf rigid), nu, w nN/µm, h0 µm, lambda_n/lambda_t kPa·s/µm; md_mode, quadrature and
-    implicit as for :class:`Plane`."""
+    implicit, limit as for :class:`Plane`."""
 
     def __init__(self, node, R, w=0.0, h0=0.05, E=math.inf, nu=0.0, lambda_n=0.0,
                  lambda_t=0.0, kappa_min=1e-3, md_mode="geometric", quadrature="exact",
-                 implicit=False, kappa_rep=0.0):
+                 implicit=False, kappa_rep=0.0, limit=0.0):
         self.mode = md_mode_code(md_mode)
         self.implicit, self.kappa_rep = bool(implicit), float(kappa_rep)
+        self.limit = float(limit or 0.0) if self.mode == MODE_LOCAL else 0.0
         self.quad = quadrature_code(quadrature)
         self.node, self.R = int(node), float(R)
         self.w, self.h0, self.E, self.nu = float(w), float(h0), float(E), float(nu)

@@ -37,6 +37,51 @@ def test_curvature_of_a_face_subset_matches_the_full_pass():
     assert np.isnan(sub[rest]).all()
 
 
+def _limited_naive(kap, faces, c, rings):
+    """The cap limit by its definition: |κ| at most c times the least |κ| of the faces within
+    ``rings`` vertex rings, 0 if one of them has the other sign."""
+    out = np.empty_like(kap)
+    for f in range(len(faces)):
+        near = np.zeros(len(faces), bool)
+        near[f] = True
+        for _ in range(rings):
+            near = np.isin(faces, faces[near]).any(1)
+        ring = kap[near]
+        out[f] = 0.0 if (ring * kap[f] <= 0).any() else np.sign(kap[f]) * min(abs(kap[f]), c * np.abs(ring).min())
+    return out
+
+
+def test_limited_curvature_keeps_smooth_surfaces_and_flattens_kinks():
+    """contact.cap_limit (c = 2): a sphere and an ellipsoid (3:2:1.5) keep their κ at 642 and
+    2562 vertices; on a sphere cut flat by a plane at 0.6 R (the contact line of a flattened
+    contact) the faces across and next to the line, whose smeared vertex normals give them 3–5
+    times the free surface's κ, take the flat side's 0, and the free surface two rings away
+    keeps its κ. A face subset gets the values of the full pass."""
+    for nv in (642, 2562):
+        m = icosphere(nv, 5.0)
+        x = m.vertices @ random_rotation(4).T
+        np.testing.assert_allclose(triangle_curvature(x, m.faces, limit=2.0), 1 / 5.0, rtol=1e-10)
+        e = m.vertices * np.array([3.0, 2.0, 1.5])
+        assert np.array_equal(triangle_curvature(e, m.faces, limit=2.0), triangle_curvature(e, m.faces))
+        c = m.vertices.copy()
+        c[:, 2] = np.minimum(c[:, 2], 3.0)
+        k0, kl = triangle_curvature(c, m.faces), triangle_curvature(c, m.faces, limit=2.0)
+        z = c[m.faces][:, :, 2]
+        kink = z.max(1) == 3.0                                   # faces touching the flat
+        assert np.median(k0[kink & (z.min(1) < 3.0)]) > 2.5 / 5.0
+        assert np.abs(kl[kink]).max() < 1e-12
+        free = z.max(1) < 3.0 - 3.5 * 5.0 * np.sqrt(4 * np.pi / len(m.faces))    # ~ 2 rings off
+        np.testing.assert_allclose(kl[free], k0[free], rtol=1e-12)
+    m = icosphere(642, 2.0)
+    rng = np.random.default_rng(0)
+    x = m.vertices * (1.0 + 0.05 * rng.standard_normal((len(m.vertices), 1)))    # rough: signs mix
+    kl = triangle_curvature(x, m.faces, limit=1.5)
+    np.testing.assert_allclose(kl, _limited_naive(triangle_curvature(x, m.faces), m.faces, 1.5, 2), rtol=1e-12)
+    only = rng.choice(len(m.faces), 40, replace=False)
+    sub = triangle_curvature(x, m.faces, only=only, limit=1.5)
+    assert np.array_equal(sub[only], kl[only]) and np.isnan(np.delete(sub, only)).all()
+
+
 def test_curvature_sign_and_ellipsoid():
     m = icosphere(642, 1.0)
     inv = m.faces[:, ::-1]                               # inside-out: concave

@@ -207,7 +207,7 @@ def _term_and_reference(x, cells, cfg, margin):
     term = CellCellContact.from_config(cells, cfg.contact)
     F = np.zeros_like(x)
     term.add(x, F, None, 0.0)
-    kap = triangle_curvature(x, term.faces)
+    kap = triangle_curvature(x, term.faces, limit=term.limit)
     pairs = find_pairs(x, term.faces, term.face_body, margin)
     Fm, _ = cell_contact_forces(x, term.faces, term.face_body, kap, pairs, term.E_body, term.nu_body,
                                 term.w, term.h, md_mode="local", kappa_min=term.kappa_min,
