@@ -122,8 +122,8 @@ class ContactParams(_Section):
         "axis", "local model: direction of each pair's gap, the line of the two cells' centroids (axis) or of "
                 "the triangles' curvature-sphere centres (spheres, S5-S6)")
     cap_limit: Quantity("", ge=1) | None = _f(
-        2.0, "local model: largest ratio of a rounded triangle's curvature to the least of the triangles around "
-             "its vertices, 0 where their signs differ (keeps caps from bulging at a contact line; null = none)")
+        2.0, "local model: largest ratio of a rounded triangle's curvature to the least of the triangles within two "
+             "vertex rings, 0 where their signs differ (keeps caps from bulging at a contact line; null = none)")
     h0_edge: Quantity("", ge=0) = _f(
         1.0, "local model: smallest adhesive range in mean rest edge lengths l, h = max(h0, h0_edge*l)")
     implicit: bool = Field(
