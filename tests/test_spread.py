@@ -42,6 +42,31 @@ def test_vesicle_flattens_only_above_the_adhesion_threshold(vesicles):
     assert above.values["R_c"] > below.values["R_c"]
 
 
+def _sessile(ratio, g=0.4):
+    """A tension-only cell (E_c·t_c = 0.75 % of γ) at equilibrium on a plane of adhesion w = ratio·γ
+    (642 vertices, quasi-static, 150 s at most): (R_c_app, the sharp truncated sphere's R_c)."""
+    from cellshell.theory import R_c_truncated_spheres
+
+    cfg = load_config("configs/spread_quick.yaml", [
+        "cell.E_c=0.01", "cell.K=100", f"cell.gamma={g}", f"spread.w={ratio * g}", "solver.adaptive=true",
+        f"mesh.tangential_stiffness={g}", "spread.max_time=150", "solver.equilibrium_time=150",
+        "solver.method=quasistatic"])
+    res = run_experiment("spread", cfg)
+    assert res.status.value == "ok", res.summary()
+    # one tensed cortex on a rigid plane: γ·cos θ = γ − w, the doublet's truncated sphere at 2w
+    return res.values["R_c_app"], float(R_c_truncated_spheres(cfg.cell.R, 2.0 * cfg.spread.w, g))
+
+
+@pytest.mark.slow
+def test_liquid_cell_on_a_plane_reaches_the_young_dupre_truncated_sphere():
+    """Young–Dupré on a rigid plane, cos θ = 1 − w/γ at conserved volume, at 60° and 76° within
+    3 % at 642 vertices (measured 1.013 and 1.003; with ``contact.cap_limit: null`` 0.995 and
+    0.981). Shallow contacts are widened by the range h = 0.9 µm (1.09 at 29°) and are not held."""
+    ratios = (0.75, 0.5)
+    for r, (Rc, ref) in zip(ratios, Parallel(n_jobs=2)(delayed(_sessile)(r) for r in ratios)):
+        assert Rc == pytest.approx(ref, rel=0.03), (r, Rc, ref)
+
+
 def test_quick_config_spreads_and_keeps_its_volume(tmp_path):
     """``cellshell run spread`` on the quick config (Table 1 cell, w = 0.2 nN/µm; a loose steadiness, 2 % per s over 1 s, to
     stay short): status ok, a contact of a few µm, the volume held by K (Fig. S7: the hydrostatic

@@ -124,38 +124,43 @@ def _triangle_curvature(x, faces, need):
 
 
 @njit
-def _ring_min(faces, nv, a):
-    """Per face, the least a over the faces sharing a vertex with it (NaN entries ignored)."""
-    lo = np.full(nv, np.inf)
-    for f in range(faces.shape[0]):
-        if a[f] == a[f]:
-            for s in range(3):
-                lo[faces[f, s]] = min(lo[faces[f, s]], a[f])
-    out = np.empty(faces.shape[0])
-    for f in range(faces.shape[0]):
-        out[f] = min(lo[faces[f, 0]], lo[faces[f, 1]], lo[faces[f, 2]])
-    return out
-
-
-@njit
-def _limit_curvature(faces, nv, kappa, c, rings):
-    """κ limited to c times the least |κ| of one sign within ``rings`` vertex rings, 0 where
-    a face of the other sign is among them; NaN stays NaN."""
-    pos = np.where(kappa > 0.0, kappa, 0.0)
-    neg = np.where(kappa < 0.0, -kappa, 0.0)
-    for f in range(len(kappa)):
-        if not kappa[f] == kappa[f]:
-            pos[f] = neg[f] = np.nan
-    for _ in range(rings):
-        pos = _ring_min(faces, nv, pos)
-        neg = _ring_min(faces, nv, neg)
-    out = kappa.copy()
-    for f in range(len(kappa)):
+def _limit_curvature(faces, nv, kappa, c, rings, need):
+    """κ limited to c times the least |κ| of one sign within ``rings`` vertex rings, 0 where a
+    face of the other sign is among them, for the faces with need[f] (NaN elsewhere); faces with
+    NaN κ take no part (κ must be finite within ``rings`` rings of every needed face)."""
+    nf = faces.shape[0]
+    act = np.empty(nf, np.bool_)
+    pos = np.zeros(nf)           # per face: the least |κ| of convex faces nearby (0: a concave one)
+    neg = np.zeros(nf)           # the mirror for concave faces
+    for f in range(nf):
         k = kappa[f]
+        act[f] = k == k
         if k > 0.0:
-            out[f] = min(k, c * pos[f])
+            pos[f] = k
         elif k < 0.0:
-            out[f] = -min(-k, c * neg[f])
+            neg[f] = -k
+    lp = np.empty(nv)
+    ln = np.empty(nv)
+    for r in range(rings):
+        lp[:] = np.inf
+        ln[:] = np.inf
+        for f in range(nf):
+            if act[f]:
+                for s in range(3):
+                    v = faces[f, s]
+                    lp[v] = min(lp[v], pos[f])
+                    ln[v] = min(ln[v], neg[f])
+        last = r == rings - 1
+        for f in range(nf):
+            if need[f] if last else act[f]:
+                i0, i1, i2 = faces[f, 0], faces[f, 1], faces[f, 2]
+                pos[f] = min(lp[i0], lp[i1], lp[i2])
+                neg[f] = min(ln[i0], ln[i1], ln[i2])
+    out = np.full(nf, np.nan)
+    for f in range(nf):
+        if need[f]:
+            k = kappa[f]
+            out[f] = min(k, c * pos[f]) if k > 0.0 else (-min(-k, c * neg[f]) if k < 0.0 else 0.0)
     return out
 
 
@@ -188,9 +193,7 @@ def triangle_curvature(x, faces, only=None, limit=0.0) -> np.ndarray:
     wide = need
     for _ in range(LIMIT_RINGS):
         wide = _vertex_ring(faces, len(x), wide)
-    kap = _limit_curvature(faces, len(x), _triangle_curvature(x, faces, wide), float(limit), LIMIT_RINGS)
-    kap[~need] = np.nan
-    return kap
+    return _limit_curvature(faces, len(x), _triangle_curvature(x, faces, wide), float(limit), LIMIT_RINGS, need)
 
 
 @njit
