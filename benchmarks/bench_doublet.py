@@ -23,11 +23,12 @@ from __future__ import annotations
 import argparse
 import time
 
+import numba
 import numpy as np
 
 from cellshell.config import load_config
 from cellshell.experiments.adhere import setup_doublet
-from cellshell.solver.integrate import Simulation, State
+from cellshell.solver.integrate import Simulation, State, _max_norm2
 from cellshell.solver.pcg import pcg, pcg_kernel
 
 
@@ -41,6 +42,8 @@ def main() -> None:
     ap.add_argument("--model", default="local", help="contact.model: local | sphere")
     ap.add_argument("--cpu", action="store_true", help="thread CPU time instead of wall clock")
     args = ap.parse_args()
+    if args.cpu and numba.get_num_threads() > 1:
+        ap.error("--cpu counts the main thread only: run it with NUMBA_NUM_THREADS=1")
 
     over = [f"mesh.vertices={args.vertices}", f"contact.model={args.model}"]
     if args.F_res is not None:
@@ -73,13 +76,14 @@ def main() -> None:
         t3 = clk()
         L = fb.build()
         t4 = clk()
-        v0 = 0.0 * st.v if args.cold else st.v
+        v0 = 0.0 * st.v if args.cold else sim.warm_start(st)
         v, it, _ = pcg(L, F, v0, sim.F_res, sim.max_cg_iter)
+        sim._last = (v, st.v, st.dt)
         t5 = clk()
         # the step's checks (Simulation.velocities and .step)
-        np.isfinite(F).all()
-        F_max = float(np.sqrt((F * F).sum(axis=1)).max())
-        vmax = float(np.sqrt((v ** 2).sum(axis=1)).max())
+        F2, _ = _max_norm2(F)
+        F_max = float(np.sqrt(F2))
+        vmax = float(np.sqrt(_max_norm2(v)[0]))
         sim._check_reversal(v, st, vmax)
         t6 = clk()
         st = State(x + sim.dt * v, v, st.t + sim.dt, st.step + 1, sim.dt, it, 0.0, F_max)
@@ -101,7 +105,8 @@ def main() -> None:
     n = args.steps
     A = 0.5 * (contact.contact_area(a) + contact.contact_area(b))
     print(f"contact.model {args.model} (range h = {contact.h:.3f} µm), F_res {1e3 * sim.F_res:g} pN, "
-          f"{'cold' if args.cold else 'warm'} start, 1 thread, "
+          f"{'cold' if args.cold else 'warm'} start, {numba.get_num_threads()} thread(s) "
+          f"({numba.threading_layer()} layer), "
           f"{'thread CPU' if args.cpu else 'wall clock'}")
     print(f"doublet 2×{args.vertices} vertices after {args.settle:g} s: R_c = {np.sqrt(A / np.pi):.2f} µm, "
           f"{n_pairs / n:.0f} candidate / {n_active / n:.0f} active pairs, {cg / n:.1f} CG iterations, "

@@ -14,13 +14,14 @@ clock of the whole step is printed too), in ms per step:
   ``forces`` (the terms' ``add``: the fused cortex kernel
   :func:`cellshell.mechanics.cortex.cortex_forces`, the friction blocks), ``assembly``
   (:meth:`FrictionBuilder.build` and the PCG's :class:`SolverForm`), ``pcg``
-  (:func:`cellshell.solver.pcg.pcg_parts`, warm start), and ``checks`` (the rest of the step, as
+  (:func:`cellshell.solver.pcg.pcg_parts`, from the step's secant warm start), and ``checks`` (the rest of the step, as
   :mod:`cellshell.solver.integrate` does it: the finiteness, F_max, v_max and velocity-reversal
   tests and the Euler update), with their sum;
 * ``baseline``: the same parts with the reference kernels kept for this comparison: the
   cortex kernel with the per-term arithmetic
   (:func:`cortex_forces_reference` below, the hot path before the three-pass kernel) and the block-form PCG (:func:`cellshell.solver.pcg.pcg_kernel` on the
-  concatenated blocks, the solver before the solver form), with the ratios baseline / ours and
+  concatenated blocks, the solver before the solver form, from the last velocity instead of the
+  secant warm start), with the ratios baseline / ours and
   the largest relative differences of forces and velocities (rounding) and of the CG iterations.
 
 Then, on one friction matrix and right-hand side, our PCG from a cold start against the
@@ -55,7 +56,7 @@ from cellshell.mesh.geometry import add_mixed_area
 from cellshell.mesh.vec import cross, dot, sub
 from cellshell.model import make_cell
 from cellshell.solver.friction import FrictionMatrix
-from cellshell.solver.integrate import Simulation, State
+from cellshell.solver.integrate import WARM_SECANT, Simulation, State
 from cellshell.solver.pcg import SolverForm, _block_jacobi, pcg, pcg_kernel, pcg_parts
 
 tt = time.thread_time
@@ -183,7 +184,11 @@ def bench(n: int, steps: int, F_res: float | None) -> None:
     # its split, and the baseline, on the same states (one pass each: alternating them state by
     # state would let each evict the other's arrays from the caches)
     T = dict.fromkeys(("forces", "assembly", "pcg", "checks", "b_forces", "b_assembly", "b_pcg"), 0.0)
-    for s in _warm(states):
+    its_split = 0
+    # ours starts each PCG where Simulation.warm_start does (the secant of the last two
+    # velocities), the baseline from the last velocity (the solver before)
+    guess = [states[0].v] + [b.v + (WARM_SECANT * b.dt / a.dt) * (b.v - a.v) for a, b in zip(states, states[1:])]
+    for s, g in zip(_warm(states), guess):
         t0 = tt()
         F = np.zeros_like(s.x)
         fb = sim.friction_builder(len(s.x))
@@ -193,7 +198,8 @@ def bench(n: int, steps: int, F_res: float | None) -> None:
         L = fb.build()
         form = SolverForm(L)
         t2 = tt()
-        v, it, res = pcg_parts(*form.args(), F, s.v, tol, sim.max_cg_iter)
+        v, it, res = pcg_parts(*form.args(), F, g, tol, sim.max_cg_iter)
+        its_split += it
         t3 = tt()
         # the rest of the step (as Simulation.velocities and .step): checks and the Euler update
         np.isfinite(F).all()
@@ -236,7 +242,7 @@ def bench(n: int, steps: int, F_res: float | None) -> None:
     print(f"N_v = {n:6d}, F_res = {tol * 1e3:g} pN: {t_step:.3f} ms/step thread time ({w_step:.3f} ms wall), "
           f"{its / steps:.2f} CG iterations/step (warm start)")
     print(f"    ours:     forces {T['forces']:.3f}  assembly {T['assembly']:.3f}  pcg {T['pcg']:.3f}  "
-          f"checks {T['checks']:.3f}  = {ours:.3f} ms")
+          f"checks {T['checks']:.3f}  = {ours:.3f} ms ({its_split / steps:.2f} CG iterations/step)")
     print(f"    baseline: forces {T['b_forces']:.3f}  assembly {T['b_assembly']:.3f}  pcg {T['b_pcg']:.3f}  "
           f"checks {T['checks']:.3f}  = {base:.3f} ms ({b_its / steps:.2f} CG iterations/step)")
     print(f"    baseline / ours: forces {T['b_forces'] / T['forces']:.2f}x, pcg {T['b_pcg'] / T['pcg']:.2f}x, "

@@ -5,7 +5,16 @@ per machine into its on-disk cache). ``fastmath`` stays off: the finite-differen
 need IEEE semantics.
 """
 
+import os
+
 import numba
+
+# Threaded kernels (prange) run on a threading layer that survives os.fork, which the sweep's
+# guarded points do: GNU OpenMP aborts a forked child once its threads have run. "forksafe" is
+# TBB (a dependency where it has wheels) or else numba's workqueue. Threads: NUMBA_NUM_THREADS
+# (default one per core; each sweep worker gets one, cellshell/sweep/runner.py).
+if "NUMBA_THREADING_LAYER" not in os.environ:
+    numba.config.THREADING_LAYER = "forksafe"
 
 NUMBA_FLAGS = dict(cache=True, nogil=True, fastmath=False, error_model="numpy")
 

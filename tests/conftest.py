@@ -4,11 +4,16 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numba
 import numpy as np
 import pandas as pd
 import pytest
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
+
+# one numba thread per test process: pytest runs two of them on the two cores (pyproject addopts);
+# tests of the threaded kernels raise it themselves
+numba.set_num_threads(1)
 
 
 @pytest.fixture(scope="session")

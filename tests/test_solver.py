@@ -261,3 +261,31 @@ def test_adaptive_step_backs_off_a_mode_beyond_its_explicit_limit():
         st = sim.step(st)
     assert np.abs(st.x).max() < 1e-10
     assert sim.dt_cap < 2.0
+
+
+def test_secant_warm_start_saves_cg_iterations_and_keeps_the_trajectory(monkeypatch):
+    """The PCG starting from the last velocity plus half its secant (Simulation.warm_start) takes
+    fewer iterations on a relaxing cell than from the last velocity, and the trajectory stays
+    the same to the CG tolerance's resolution (F_res/(friction per node) ~ 1e-4 µm/s at 0.05 pN
+    for 300 steps of 1 ms)."""
+    import cellshell.solver.integrate as integrate
+    from cellshell.config import load_config
+    from cellshell.model import make_cell
+
+    def relax(theta, n=642):
+        monkeypatch.setattr(integrate, "WARM_SECANT", theta)
+        cfg = load_config(None, [f"mesh.vertices={n}"])
+        cell = make_cell(cfg)
+        x = np.array(cell.rest_positions()) * (1 + 0.02 * np.random.default_rng(0).uniform(-1, 1, (n, 1)))
+        sim = integrate.Simulation.from_config([cell], cfg.solver)
+        st = integrate.State(x, np.zeros_like(x))
+        its = 0
+        for _ in range(300):
+            st = sim.step(st)
+            its += st.cg_iters
+        return st.x, its, np.abs(st.x - x).max()
+
+    x0, its0, moved = relax(0.0)
+    x1, its1, _ = relax(0.5)
+    assert its1 < 0.8 * its0
+    assert np.abs(x1 - x0).max() < 1e-3 * moved

@@ -54,7 +54,9 @@ ramp) is integrated too, for the linearly implicit contact of :mod:`.pairs`.
 
 All fields are radial about the gap field's centre y*, so area integrals reduce to edge integrals of
 the cumulative G(r) = ∫_0^r f s ds = R̂·H(g(r)), H(g) = ∫_{−δ}^{g} f dg' (closed forms below),
-split where g crosses −g_r, 0, h/2 and h − g_r/2, with 8-point Gauss–Legendre on each piece.
+split where g crosses −g_r, 0, h/2 and h − g_r/2: 8-point Gauss–Legendre on each piece inside
+the overlap (g < 0, where the repulsion has its square roots); outside it every G is linear in
+r², and its pieces are integrated in closed form.
 """
 
 from __future__ import annotations
@@ -262,6 +264,14 @@ def integrate_local(Q, nQ, delta, R, Rs, E, sig0, h, g_r, T1, T2, res, sign, wk)
     ha = 0.5 * h if sig0 > 0.0 else 0.0
     sr = sig0 / g_r
     Gc0, Gc1, Gc2, Gc3 = _cumulative4(u_out, delta, R, c, sig0, h, g_r, d15, sd, Sd, ha, sr)
+    # outside the overlap (0 ≤ g < h − g_r/2) every G is linear in u = r²: G = A + B·u, with the
+    # adhesion's S(g) = g_r/2 + g and the area's R̂(min(g, h/2) + δ) (:func:`_cumulative4`); the
+    # repulsion and stiffness are their constants Gc0, Gc3 there. Pieces there are integrated
+    # in closed form (h_e∫G/u dl = A·Δφ + B·h_e·l, ∫G dl = A·l + B·∫u dl).
+    u0 = br[1] if br[1] > 0.0 else 0.0        # g = 0
+    a1 = -sig0 * R * (0.5 * g_r - delta - Sd)
+    b1 = -0.5 * sig0
+    a2B = R * (ha + delta) if ha + delta > 0.0 else 0.0    # area beyond g = h/2
     # I[f] = (h_e∫G_f/r² dl, ∫ν_x G_f dl, ∫ν_y G_f dl) for f = repulsion, adhesion, area, stiffness
     I00 = I01 = I02 = I10 = I11 = I12 = I20 = I21 = I22 = I30 = I31 = I32 = 0.0
     for e in range(nQ):
@@ -277,6 +287,29 @@ def integrate_local(Q, nQ, delta, R, Rs, E, sig0, h, g_r, T1, T2, res, sign, wk)
             tm = t0 + 0.5 * dt
             um = (px + tm * dx) ** 2 + (py + tm * dy) ** 2
             lp = dt * Le
+            if u0 <= um < u_out:
+                # outside the overlap: G = A + B·u exactly (above)
+                dphi = subtended_angle(px, py, dx, dy, t0, t0 + dt)
+                t1 = t0 + dt
+                Ju = Le * ((px * px + py * py) * dt + (px * dx + py * dy) * (t1 * t1 - t0 * t0)
+                           + (dx * dx + dy * dy) * (t1 * t1 * t1 - t0 * t0 * t0) / 3.0)
+                if um < br[2]:
+                    a2, b2 = 0.0, 0.5                  # R̂(g + δ) = u/2
+                else:
+                    a2, b2 = a2B, 0.0
+                I00 += Gc0 * dphi
+                I01 += nux * Gc0 * lp
+                I02 += nuy * Gc0 * lp
+                I10 += a1 * dphi + b1 * he * lp
+                I11 += nux * (a1 * lp + b1 * Ju)
+                I12 += nuy * (a1 * lp + b1 * Ju)
+                I20 += a2 * dphi + b2 * he * lp
+                I21 += nux * (a2 * lp + b2 * Ju)
+                I22 += nuy * (a2 * lp + b2 * Ju)
+                I30 += Gc3 * dphi
+                I31 += nux * Gc3 * lp
+                I32 += nuy * Gc3 * lp
+                continue
             if um >= u_out:
                 # G constant: h_e∫dl/r² is the subtended angle, ∫ν G dl = ν G·length
                 dphi = subtended_angle(px, py, dx, dy, t0, t0 + dt)

@@ -68,7 +68,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-
+from numba import get_num_threads, prange
 
 from cellshell._numba import njit
 from cellshell.contact.geometry import MAXV, clip_convex_work, triangles_separated
@@ -169,20 +169,23 @@ def cap_height_max(x, faces, kappa, kappa_min):
 
 # ---------------------------------------------------------------- the pair kernel
 # Two passes: _eval_pairs evaluates each pair into its own row of pair_out and rec (most pairs
-# end there, out of reach); _scatter_pairs then adds the active pairs' forces, areas, normals
-# and friction blocks in pair order.
+# end there, out of reach), on numba's threads (_eval_pairs_threads); _scatter_pairs then adds
+# the active pairs' forces, areas, normals and friction blocks in pair order, on one thread. So
+# the numbers do not depend on the number of threads (NUMBA_NUM_THREADS).
+CHUNK = 64       # pairs per chunk of the threaded pass (_eval_pairs_threads)
 R_N, R_T1, R_T2, R_GZ, R_RES = 0, 3, 6, 9, 13     # columns of rec: n, t1, t2, ∇z (α, β), res
 NREC = R_RES + N_RES
 
 
 @njit
-def _eval_pairs(lo, hi, x, faces, face_body, S, pairs, E_body, nu_body, w_mat, h0, kappa_rep, mode,
+def _eval_pairs(c0, cstep, x, faces, face_body, S, pairs, E_body, nu_body, w_mat, h0, kappa_rep, mode,
                 quad, pair_out, rec, kappa, kappa_min, done, axes, use_axes):
-    """Pairs lo..hi−1: pair_out[p] (zero for a pair without contact) and, for an active pair,
-    rec[p] = [n, t1, t2, ∇z_α, ∇z_β, res] (the pair frame, the flat triangles' slopes of the local
-    law and the integrals, :mod:`.slots`). The sphere table S is filled on first use of a face
-    (done[f] cleared by the caller). With ``use_axes`` (local law) the pair frame n is
-    axes[A, B] (unit, from body A to body B) instead of the line of the spheres' centres."""
+    """The pairs of chunks c0, c0 + cstep, … (CHUNK consecutive pairs each): pair_out[p] (zero for a pair without contact) and, for an
+    active pair, rec[p] = [n, t1, t2, ∇z_α, ∇z_β, res] (the pair frame, the flat triangles' slopes
+    of the local law and the integrals, :mod:`.slots`). The sphere table S is filled on first use
+    of a face (done[f] cleared by the caller; :func:`_eval_pairs_threads` fills it first). With
+    ``use_axes`` (local law) the pair frame n is axes[A, B] (unit, from body A to body B) instead
+    of the line of the spheres' centres."""
     T1 = np.empty((3, 2))
     T2 = np.empty((3, 2))
     C1 = np.empty((3, 2))
@@ -202,110 +205,135 @@ def _eval_pairs(lo, hi, x, faces, face_body, S, pairs, E_body, nu_body, w_mat, h
     zb = np.empty(3)
     gax = gay = gbx = gby = 0.0
     rng = law_range(mode, h0)
-    for p in range(lo, hi):
-        for k in range(6):
-            pair_out[p, k] = 0.0
-        fa = pairs[p, 0]
-        fb = pairs[p, 1]
-        A = face_body[fa]
-        Bb = face_body[fb]
-        if A == Bb:
-            continue
-        if not done[fa]:
-            face_sphere_into(x, faces, fa, kappa, kappa_min, S)
-            done[fa] = True
-        if not done[fb]:
-            face_sphere_into(x, faces, fb, kappa, kappa_min, S)
-            done[fb] = True
-        dx = S[fb, 0] - S[fa, 0]
-        dy = S[fb, 1] - S[fa, 1]
-        dz = S[fb, 2] - S[fa, 2]
-        dist = math.sqrt(dx * dx + dy * dy + dz * dz)
-        if use_axes:
-            nx, ny, nz = axes[A, Bb, 0], axes[A, Bb, 1], axes[A, Bb, 2]
-        else:
-            nx, ny, nz = dx / dist, dy / dist, dz / dist
-        ca = nx * S[fa, 5] + ny * S[fa, 6] + nz * S[fa, 7]
-        if ca <= 0.0:
-            continue
-        cb = nx * S[fb, 5] + ny * S[fb, 6] + nz * S[fb, 7]
-        if cb >= 0.0:
-            continue
-        # exact early rejection: the projections on the plane ⊥ n lie in the discs (g_α, ρ_α)
-        # and (g_β, ρ_β); if those are disjoint, Q is empty
-        ex = S[fb, 8] - S[fa, 8]
-        ey = S[fb, 9] - S[fa, 9]
-        ez = S[fb, 10] - S[fa, 10]
-        en = ex * nx + ey * ny + ez * nz
-        rr = S[fa, 11] + S[fb, 11]
-        if ex * ex + ey * ey + ez * ez - en * en >= rr * rr:
-            continue
-        RA = S[fa, 3]
-        delta = RA + S[fb, 3] - dist
-        if delta <= -rng:                               # beyond the law's fixed range
-            continue
-        ta = faces[fa]
-        tb = faces[fb]
-        n[0], n[1], n[2] = nx, ny, nz
-        CA = S[fa, :3]
-        # project about C_A: x_C − C_A ∥ n, so these are the coordinates about x_C as well
-        frame_into(n, t1, t2)
-        project(x, ta, CA, t1, t2, T1)
-        project(x, tb, CA, t1, t2, T2)
-        ccw_copy(T1, C1)
-        ccw_copy(T2, C2)
-        if triangles_separated(C1, C2):
-            continue                     # empty Q (most pairs past the bounding discs)
-        nQ = clip_convex_work(C1, 3, C2, 3, Q, W1, W2)
-        if nQ < 3:
-            continue
-        Rh = 1.0 / (S[fa, 4] + S[fb, 4])
-        if mode == MODE_LOCAL:
-            if ca < COS_MIN or -cb < COS_MIN:
-                continue                 # nearly edge-on along n: its gap along n is ill-posed
-            # the gap of the rounded triangles themselves (flat triangle + cap, along n)
-            heights_into(x, ta, CA, n, za)
-            heights_into(x, tb, CA, n, zb)
-            gap[:] = 0.0
-            gax, gay = gap_add_triangle(gap, T1, za, -1.0, S[fa, 13], L1)
-            gbx, gby = gap_add_triangle(gap, T2, zb, 1.0, S[fb, 13], L2)
-            Rh, delta, sx, sy = gap_finish(gap)
-            shift_polygon(Q, nQ, sx, sy)
-            shift_polygon(T1, 3, sx, sy)
-            shift_polygon(T2, 3, sx, sy)
-        Eh = 1.0 / ((1.0 - nu_body[A] ** 2) / E_body[A] + (1.0 - nu_body[Bb] ** 2) / E_body[Bb])
-        res[:] = 0.0
-        Rs = 1.0 / (max(S[fa, 4], kappa_rep) + max(S[fb, 4], kappa_rep))
-        st, a, c = integrate_law(mode, quad, Q, nQ, delta, Rh, Rs, Eh, w_mat[A, Bb], h0, T1, T2,
-                                 res, 1.0, wk)
-        if st == STATE_NONE:
-            continue
-        if res[AREA] <= 1e-12 * c * c and res[ABS1] + res[ABS1 + 1] + res[ABS1 + 2] <= 0.0:
-            continue                     # polygon outside the interaction disc (up to rounding)
-        pair_out[p, 0] = st
-        pair_out[p, 1] = delta
-        pair_out[p, 2] = a
-        pair_out[p, 3] = c
-        pair_out[p, 4] = res[LOAD]
-        pair_out[p, 5] = res[AREA]
-        for d in range(3):
-            rec[p, R_N + d] = n[d]
-            rec[p, R_T1 + d] = t1[d]
-            rec[p, R_T2 + d] = t2[d]
-        rec[p, R_GZ] = gax
-        rec[p, R_GZ + 1] = gay
-        rec[p, R_GZ + 2] = gbx
-        rec[p, R_GZ + 3] = gby
-        for k in range(N_RES):
-            rec[p, R_RES + k] = res[k]
+    P = pairs.shape[0]
+    for c in range(c0, (P + CHUNK - 1) // CHUNK, cstep):
+        for p in range(c * CHUNK, min(P, (c + 1) * CHUNK)):
+            for k in range(6):
+                pair_out[p, k] = 0.0
+            fa = pairs[p, 0]
+            fb = pairs[p, 1]
+            A = face_body[fa]
+            Bb = face_body[fb]
+            if A == Bb:
+                continue
+            if not done[fa]:
+                face_sphere_into(x, faces, fa, kappa, kappa_min, S)
+                done[fa] = True
+            if not done[fb]:
+                face_sphere_into(x, faces, fb, kappa, kappa_min, S)
+                done[fb] = True
+            dx = S[fb, 0] - S[fa, 0]
+            dy = S[fb, 1] - S[fa, 1]
+            dz = S[fb, 2] - S[fa, 2]
+            dist = math.sqrt(dx * dx + dy * dy + dz * dz)
+            if use_axes:
+                nx, ny, nz = axes[A, Bb, 0], axes[A, Bb, 1], axes[A, Bb, 2]
+            else:
+                nx, ny, nz = dx / dist, dy / dist, dz / dist
+            ca = nx * S[fa, 5] + ny * S[fa, 6] + nz * S[fa, 7]
+            if ca <= 0.0:
+                continue
+            cb = nx * S[fb, 5] + ny * S[fb, 6] + nz * S[fb, 7]
+            if cb >= 0.0:
+                continue
+            # exact early rejection: the projections on the plane ⊥ n lie in the discs (g_α, ρ_α)
+            # and (g_β, ρ_β); if those are disjoint, Q is empty
+            ex = S[fb, 8] - S[fa, 8]
+            ey = S[fb, 9] - S[fa, 9]
+            ez = S[fb, 10] - S[fa, 10]
+            en = ex * nx + ey * ny + ez * nz
+            rr = S[fa, 11] + S[fb, 11]
+            if ex * ex + ey * ey + ez * ez - en * en >= rr * rr:
+                continue
+            RA = S[fa, 3]
+            delta = RA + S[fb, 3] - dist
+            if delta <= -rng:                               # beyond the law's fixed range
+                continue
+            ta = faces[fa]
+            tb = faces[fb]
+            n[0], n[1], n[2] = nx, ny, nz
+            CA = S[fa, :3]
+            # project about C_A: x_C − C_A ∥ n, so these are the coordinates about x_C as well
+            frame_into(n, t1, t2)
+            project(x, ta, CA, t1, t2, T1)
+            project(x, tb, CA, t1, t2, T2)
+            ccw_copy(T1, C1)
+            ccw_copy(T2, C2)
+            if triangles_separated(C1, C2):
+                continue                     # empty Q (most pairs past the bounding discs)
+            nQ = clip_convex_work(C1, 3, C2, 3, Q, W1, W2)
+            if nQ < 3:
+                continue
+            Rh = 1.0 / (S[fa, 4] + S[fb, 4])
+            if mode == MODE_LOCAL:
+                if ca < COS_MIN or -cb < COS_MIN:
+                    continue                 # nearly edge-on along n: its gap along n is ill-posed
+                # the gap of the rounded triangles themselves (flat triangle + cap, along n)
+                heights_into(x, ta, CA, n, za)
+                heights_into(x, tb, CA, n, zb)
+                gap[:] = 0.0
+                gax, gay = gap_add_triangle(gap, T1, za, -1.0, S[fa, 13], L1)
+                gbx, gby = gap_add_triangle(gap, T2, zb, 1.0, S[fb, 13], L2)
+                Rh, delta, sx, sy = gap_finish(gap)
+                shift_polygon(Q, nQ, sx, sy)
+                shift_polygon(T1, 3, sx, sy)
+                shift_polygon(T2, 3, sx, sy)
+            Eh = 1.0 / ((1.0 - nu_body[A] ** 2) / E_body[A] + (1.0 - nu_body[Bb] ** 2) / E_body[Bb])
+            res[:] = 0.0
+            Rs = 1.0 / (max(S[fa, 4], kappa_rep) + max(S[fb, 4], kappa_rep))
+            st, a, c = integrate_law(mode, quad, Q, nQ, delta, Rh, Rs, Eh, w_mat[A, Bb], h0, T1, T2,
+                                     res, 1.0, wk)
+            if st == STATE_NONE:
+                continue
+            if res[AREA] <= 1e-12 * c * c and res[ABS1] + res[ABS1 + 1] + res[ABS1 + 2] <= 0.0:
+                continue                     # polygon outside the interaction disc (up to rounding)
+            pair_out[p, 0] = st
+            pair_out[p, 1] = delta
+            pair_out[p, 2] = a
+            pair_out[p, 3] = c
+            pair_out[p, 4] = res[LOAD]
+            pair_out[p, 5] = res[AREA]
+            for d in range(3):
+                rec[p, R_N + d] = n[d]
+                rec[p, R_T1 + d] = t1[d]
+                rec[p, R_T2 + d] = t2[d]
+            rec[p, R_GZ] = gax
+            rec[p, R_GZ + 1] = gay
+            rec[p, R_GZ + 2] = gbx
+            rec[p, R_GZ + 3] = gby
+            for k in range(N_RES):
+                rec[p, R_RES + k] = res[k]
+
+
+@njit(parallel=True)
+def _eval_pairs_threads(T, x, faces, face_body, S, pairs, E_body, nu_body, w_mat, h0, kappa_rep, mode,
+                        quad, pair_out, rec, kappa, kappa_min, done, axes, use_axes):
+    """:func:`_eval_pairs` over all pairs on T of numba's threads: the sphere table of every face
+    of a pair first, then the pairs in chunks of CHUNK dealt to the threads in turn (the active
+    pairs of a contact come in runs; a chunk keeps each thread's rows apart in memory). Each pair writes only its own rows, so the result does not depend on
+    the number of threads."""
+    for p in range(pairs.shape[0]):
+        done[pairs[p, 0]] = True
+        done[pairs[p, 1]] = True
+    for f in prange(faces.shape[0]):
+        if done[f]:
+            face_sphere_into(x, faces, f, kappa, kappa_min, S)
+    for t in prange(T):
+        _eval_pairs(t, T, x, faces, face_body, S, pairs, E_body, nu_body, w_mat, h0, kappa_rep, mode,
+                    quad, pair_out, rec, kappa, kappa_min, done, axes, use_axes)
 
 
 @njit
-def _scatter_pairs(faces, pairs, pair_out, rec, lam_n, lam_t, mode, dt_stiff, F, node_area, node_normal):
+def _scatter_pairs(faces, pairs, pair_out, rec, lam_n, lam_t, mode, dt_stiff, F, node_area, node_normal, keys, slot):
     """The active pairs' nodal forces into F, areas and normals, in pair order; returns their
-    friction blocks (9 per active pair, rows 9k..9k+8 for the k-th), the pair states and the
-    active pairs: (fr_pairs (9K, 2), fr_blocks (9K, 3, 3), state (P,) int64, active (K,)). The arithmetic of :func:`.local_law.add_face_forces` (local law) and
-    of S5–S6 (sphere model), written out on the rows of rec."""
+    friction blocks summed per node pair, the pair states and the active pairs: (fr_pairs (U, 2),
+    fr_blocks (U, 3, 3), state (P,) int64, active (K,)). Each of the 9 node pairs (i ∈ α, k ∈ β)
+    of an active pair adds w_ik·Λ^c; a node pair that recurs in other face pairs (~6× in a
+    flattened contact) is one block, its sums in pair order, numbered by first occurrence (an
+    open-addressing hash on the node pair, keys and slot: caller-owned tables of a power-of-two
+    length ≥ 18K, keys all −1 on entry and on return). (k, i) counts as (i, k): the blocks are
+    symmetric. The arithmetic of :func:`.local_law.add_face_forces` (local law) and of S5–S6
+    (sphere model), written out on the rows of rec."""
     npairs = pairs.shape[0]
     state = np.empty(npairs, np.int64)
     K = 0
@@ -316,10 +344,12 @@ def _scatter_pairs(faces, pairs, pair_out, rec, lam_n, lam_t, mode, dt_stiff, F,
     active = np.empty(K, np.int64)
     fr_pairs = np.empty((9 * K, 2), np.int64)
     fr_blocks = np.empty((9 * K, 3, 3))
+    mask = keys.shape[0] - 1
+    nn_ = F.shape[0]
     B = np.empty((3, 3))
     mu = np.empty(6)
     n = np.empty(3)
-    q = 0
+    U = 0
     k_act = 0
     for p in range(npairs):
         if not pair_out[p, 0] > 0.0:
@@ -374,13 +404,36 @@ def _scatter_pairs(faces, pairs, pair_out, rec, lam_n, lam_t, mode, dt_stiff, F,
         for s in range(3):
             for u in range(3):
                 wik = (mu[s] + mu[3 + u]) / 6.0
-                fr_pairs[q, 0] = faces[fa, s]
-                fr_pairs[q, 1] = faces[fb, u]
-                for rr in range(3):
-                    for v in range(3):
-                        fr_blocks[q, rr, v] = wik * B[rr, v]
-                q += 1
-    return fr_pairs, fr_blocks, state, active
+                i = faces[fa, s]
+                k = faces[fb, u]
+                a = i if i < k else k
+                b = k if i < k else i
+                key = a * nn_ + b
+                h = ((key * 2654435761) >> 7) & mask
+                while keys[h] != key and keys[h] >= 0:
+                    h = (h + 1) & mask
+                if keys[h] < 0:
+                    keys[h] = key
+                    slot[h] = U
+                    fr_pairs[U, 0] = a
+                    fr_pairs[U, 1] = b
+                    for rr in range(3):
+                        for v in range(3):
+                            fr_blocks[U, rr, v] = wik * B[rr, v]
+                    U += 1
+                else:
+                    q = slot[h]
+                    for rr in range(3):
+                        for v in range(3):
+                            fr_blocks[q, rr, v] += wik * B[rr, v]
+    for q in range(U):                  # leave the table empty for the next call
+        a = fr_pairs[q, 0]
+        key = a * nn_ + fr_pairs[q, 1]
+        h = ((key * 2654435761) >> 7) & mask
+        while keys[h] != key:
+            h = (h + 1) & mask
+        keys[h] = -1
+    return fr_pairs[:U], fr_blocks[:U], state, active
 
 
 class PairBuffers:
@@ -392,6 +445,18 @@ class PairBuffers:
         self.done = np.empty(0, np.bool_)
         self.rec = np.empty((0, NREC))
         self.out = np.empty((0, 6))
+        self.keys = np.full(1, -1, np.int64)     # the node-pair hash of _scatter_pairs (all −1)
+        self.slot = np.empty(1, np.int64)
+
+    def table(self, n_pairs: int):
+        """The node-pair hash of :func:`_scatter_pairs` for up to n_pairs active face pairs."""
+        size = 1
+        while size < 18 * n_pairs:
+            size *= 2
+        if self.keys.shape[0] < size:
+            self.keys = np.full(size, -1, np.int64)
+            self.slot = np.empty(size, np.int64)
+        return self.keys, self.slot
 
     def get(self, n_faces: int, n_pairs: int):
         if self.S.shape[0] != n_faces:
@@ -492,11 +557,13 @@ def cell_contact(x, faces, face_body, kappa_face, pairs, E_body, nu_body, w, h0,
     args = (x, faces, face_body, S, pairs, E_body, nu_body, w_mat, float(h0), float(kappa_rep), mode,
             quadrature_code(quadrature), out, rec, kappa_face, float(kappa_min), done, axes, use_axes)
     done[:] = False
-    _eval_pairs(0, P, *args)
+    _eval_pairs_threads(get_num_threads(), *args)
+    keys, slot = buffers.table(P)
     fr_pairs, fr_blocks, state, active = _scatter_pairs(faces, pairs, out, rec, float(lambda_n), float(lambda_t),
-                                                        mode, float(dt_stiff), F, node_area, node_normal)
+                                                        mode, float(dt_stiff), F, node_area, node_normal,
+                                                        keys, slot)
     if fric is not None and len(fr_pairs):
-        fric.add_pairs(fr_pairs, fr_blocks)
+        fric.add_pairs(fr_pairs, fr_blocks, distinct=True)
     return ContactStats(len(active), float(out[active, 5].sum()),
                         float(out[active, 4].sum()), state, out[:, 1],
                         out[:, 2], out[:, 3], out[:, 4], out[:, 5])

@@ -42,16 +42,19 @@ class FrictionMatrix:
     rank-one parts lr_u (M,N,3) with coefficients lr_c (M,): Λ += Σ_m lr_c[m]·u_m·u_mᵀ.
 
     :meth:`FrictionBuilder.build` passes the pair blocks as the parts the terms added
-    (``parts``: a list of (pairs, blocks)); ``pairs`` and ``blocks`` are their concatenation,
-    formed on first use only (the PCG reads the parts, :mod:`cellshell.solver.pcg`)."""
+    (``parts``: a list of (pairs, blocks); ``distinct``: per part whether its node pairs are
+    distinct); ``pairs`` and ``blocks`` are their concatenation, formed on first use only (the
+    PCG reads the parts, :mod:`cellshell.solver.pcg`)."""
 
-    def __init__(self, diag, pairs=None, blocks=None, lr_u=None, lr_c=None, parts=None):
+    def __init__(self, diag, pairs=None, blocks=None, lr_u=None, lr_c=None, parts=None, distinct=None):
         self.diag = diag
         if parts is None:
             if pairs is None:
                 pairs, blocks = np.zeros((0, 2), np.int64), np.zeros((0, 3, 3))
             parts = [(pairs, blocks)] if len(pairs) else []
         self.parts = list(parts)
+        # per part: no node pair repeats in it (the PCG then need not merge it)
+        self.distinct = list(distinct) if distinct is not None else [False] * len(self.parts)
         self._pairs, self._blocks = pairs, blocks
         if lr_u is None:
             lr_u, lr_c = np.zeros((0, diag.shape[0], 3)), np.zeros(0)
@@ -121,6 +124,7 @@ class FrictionBuilder:
         self.h = self.dt if implicit else 0.0      # s: the cell terms' implicit step (solver.scheme)
         self._pairs: list[np.ndarray] = []
         self._blocks: list[np.ndarray] = []
+        self._distinct: list[bool] = []
         self._lr_u: list[np.ndarray] = []
         self._lr_c: list[float] = []
 
@@ -128,8 +132,10 @@ class FrictionBuilder:
         """D_i += blocks for i in nodes. nodes (M,) int, blocks (M,3,3) symmetric PSD."""
         np.add.at(self.diag, np.asarray(nodes, dtype=np.int64), blocks)
 
-    def add_pairs(self, pairs: np.ndarray, blocks: np.ndarray) -> None:
-        """Append pair blocks. pairs (P,2) int64 node indices, blocks (P,3,3) symmetric PSD.
+    def add_pairs(self, pairs: np.ndarray, blocks: np.ndarray, distinct: bool = False) -> None:
+        """Append pair blocks. pairs (P,2) int64 node indices, blocks (P,3,3) symmetric PSD;
+        ``distinct``: the caller guarantees that no node pair repeats in them (neither (i, j) nor
+        (j, i)), so the PCG need not merge them.
 
         Arrays already in that form are kept as they are (no copy, no new view): read-only ones
         (a cell's edges and viscosity blocks) are taken as constant by the PCG, which then builds
@@ -141,6 +147,7 @@ class FrictionBuilder:
         if len(pairs):
             self._pairs.append(pairs)
             self._blocks.append(blocks)
+            self._distinct.append(bool(distinct))
 
     def add_rank_one(self, u: np.ndarray, c: float) -> None:
         """Λ += c·u·uᵀ for u (N,3) and c ≥ 0 in nN·s/µm per (unit of u)²; :meth:`build` copies u."""
@@ -156,5 +163,5 @@ class FrictionBuilder:
         parts = list(zip(self._pairs, self._blocks))
         if self._lr_u:
             return FrictionMatrix(self.diag, None, None, np.array(self._lr_u, dtype=np.float64),  # a copy
-                                  np.array(self._lr_c), parts=parts)
-        return FrictionMatrix(self.diag, parts=parts)
+                                  np.array(self._lr_c), parts=parts, distinct=self._distinct)
+        return FrictionMatrix(self.diag, parts=parts, distinct=self._distinct)

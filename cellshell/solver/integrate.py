@@ -54,6 +54,7 @@ from cellshell.solver.pcg import pcg
 
 
 CHATTER_STEPS = 50   # consecutive velocity reversals that count as a period-2 oscillation
+WARM_SECANT = 0.5    # the PCG starts from the last velocity plus this fraction of its secant
 BACKOFF_STEPS = 5    # adaptive: consecutive reversals that halve and cap the step
 CAP_GROWTH = 1.01    # adaptive: growth per step of the step's stability cap
 
@@ -146,6 +147,7 @@ class Simulation:
     reversals: int = field(default=0, repr=False)
     error: float = field(default=0.0, repr=False)
     dt_cap: float = field(default=float("inf"), repr=False)
+    _last: tuple | None = field(default=None, repr=False)   # (v returned, the v before it, its step)
 
     def friction_builder(self, n_nodes: int) -> FrictionBuilder:
         """An empty builder for this step: Δt, and whether the cell terms are implicit."""
@@ -168,13 +170,26 @@ class Simulation:
         if not finite:
             raise Diverged(f"non-finite force at t = {state.t:.4g} s")
         F_max = float(np.sqrt(F2))
-        v, it, res = pcg(L, F, state.v, max(self.F_res, self.F_res_rel * F_max), self.max_cg_iter)
+        v, it, res = pcg(L, F, self.warm_start(state), max(self.F_res, self.F_res_rel * F_max), self.max_cg_iter)
+        self._last = (v, state.v, state.dt)
         self.timings["forces"] += t1 - t0
         self.timings["pcg"] += time.perf_counter() - t1
         v2, finite = _max_norm2(v)
         if not np.isfinite(res) or not finite:
             raise Diverged(f"conjugate gradient failed (friction matrix not positive definite?) at t = {state.t:.4g} s")
         return v, it, res, F_max, float(np.sqrt(v2))
+
+    def warm_start(self, state: State) -> np.ndarray:
+        """The PCG's first guess at ``state`` (µm/s): its last velocity v_n, plus WARM_SECANT of the
+        secant v_n − v_{n−1} scaled to the step, when this simulation solved both (the velocity
+        of an overdamped system changes smoothly: 25–35 % fewer CG iterations, docs/validation.md).
+        The tolerance, not the guess, sets the solution; a guess the CG accepts as it is (the
+        warm start's dead band, :mod:`cellshell.solver.pcg`) adds WARM_SECANT × the last change,
+        a geometric series that stays bounded because WARM_SECANT < 1."""
+        last = self._last
+        if last is None or last[0] is not state.v or last[1].shape != state.v.shape or last[2] <= 0.0:
+            return state.v
+        return state.v + (WARM_SECANT * state.dt / last[2]) * (state.v - last[1])
 
     def step(self, state: State) -> State:
         """One step x(t + Δt) = x(t) + Δt·v: forward Euler (S29) with Λ·v = F(x), or linearly

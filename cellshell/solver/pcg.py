@@ -398,8 +398,11 @@ class SolverForm:
 
     def __init__(self, L: FrictionMatrix, merge: bool = True, gather: bool = True):
         n = L.diag.shape[0]
-        parts = [(np.ascontiguousarray(p, dtype=np.int64), np.ascontiguousarray(b, dtype=np.float64))
-                 for p, b in L.parts if len(p)]
+        parts, known = [], []     # known: the part's node pairs are distinct (FrictionMatrix.distinct)
+        for (p, b), d in zip(L.parts, L.distinct):
+            if len(p):
+                parts.append((np.ascontiguousarray(p, dtype=np.int64), np.ascontiguousarray(b, dtype=np.float64)))
+                known.append(d)
         k_iso = 0
         self.ptr, self.nbr, self.cval = _no_rows(n)
         if gather and parts:
@@ -408,8 +411,8 @@ class SolverForm:
                 form = _gather(parts, n)
             k_iso, self.ptr, self.nbr, self.cval = form
         pairs, blocks = [], []
-        for p, b in parts[k_iso:]:
-            if merge and len(p) >= self.MERGE_MIN and not _distinct(p, n):
+        for (p, b), d in zip(parts[k_iso:], known[k_iso:]):
+            if merge and not d and len(p) >= self.MERGE_MIN and not _distinct(p, n):
                 p, b = _merge_pairs(p, b, n)
             pairs.append(p)
             blocks.append(b)

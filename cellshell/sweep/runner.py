@@ -250,10 +250,22 @@ def _redirect_output(path: str | None) -> None:
 
 def execute(task: Task) -> dict[str, Any]:
     """Worker entry point: one point, guarded or not; never raises for the point's own errors."""
-    for k, v in THREAD_ENV.items():
-        os.environ.setdefault(k, v)
+    _limit_threads()
     _prepare(task)
     return run_guarded(task) if task.guard else _compute(task)
+
+
+def _limit_threads() -> None:
+    """The thread caps of THREAD_ENV in this process (those the user has not set). numba's by
+    ``numba.set_num_threads``, not by its variable: numba was imported before (a dask worker, the
+    serial backend) and refuses a changed NUMBA_NUM_THREADS once its threads have run."""
+    import numba
+
+    for k, v in THREAD_ENV.items():
+        if k != "NUMBA_NUM_THREADS":
+            os.environ.setdefault(k, v)
+    n = int(os.environ.get("NUMBA_NUM_THREADS", THREAD_ENV["NUMBA_NUM_THREADS"]))
+    numba.set_num_threads(max(1, min(n, numba.config.NUMBA_NUM_THREADS)))
 
 
 def _prepare(task: Task) -> None:
@@ -503,8 +515,7 @@ def run_points(grid: Grid, experiment: str, out: str | Path, *, jobs: int | None
                   str(logs / f"{p.key}.out") if point_logs else None) for p in todo]
 
     if tasks:
-        for k, v in THREAD_ENV.items():
-            os.environ.setdefault(k, v)
+        _limit_threads()
         if do_warmup:
             warmup(experiment)
         bar = _Progress(len(tasks), experiment, enabled=progress, console=console)

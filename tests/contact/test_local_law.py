@@ -372,3 +372,34 @@ def test_a_symmetric_peel_pulls_its_contact_line_with_young_dupre_force(ell, bet
     20–30° (ℓ = 0.3 µm; docs/validation.md: the cause of the receding steep contacts)."""
     for deg in betas:
         assert peel_line_force_on_A(ell, math.radians(deg), "axis") == pytest.approx(1.0, abs=0.03), deg
+
+
+@pytest.mark.parametrize("R", [3.0, 5e5])                 # a curved and a flat (floored) gap field
+@pytest.mark.parametrize("delta, g_lo, g_hi, in_area", [(0.1, 0.02, 0.2, True), (-0.05, 0.06, 0.2, True),
+                                                       (0.1, 0.25, 0.4, False)])
+def test_outside_the_overlap_the_integrals_are_exact(R, delta, g_lo, g_hi, in_area):
+    """Where 0 ≤ g < h − g_r/2 the traction is the Dugdale −σ0 and the area density 1 (g < h/2)
+    or 0: over a triangle wholly there ∫p dA = −σ0|T|, ∫pλ_s dA = −σ0|T|/3 and the area |T| or 0,
+    to rounding (the closed form of those pieces in integrate_local). Rounding: the edge integrals
+    of a triangle r ≈ 10³ µm from the centre of a flat gap field cancel to ~eps·r²/|T| ≈ 1e-8."""
+    from cellshell.contact.local_law import WORK, integrate_local
+    from cellshell.contact.slots import AREA, AREA1, LOAD, N_RES, P1
+
+    h, w = 0.45, 0.2
+    g_r, sig0 = RAMP * h, w / h
+    # a triangle between the radii where g = g_lo and g = g_hi (g = r²/2R − δ)
+    r_lo, r_hi = math.sqrt(2 * R * (delta + g_lo)), math.sqrt(2 * R * (delta + g_hi))
+    s = min(0.3 * (r_hi - r_lo), 0.5)
+    c = np.array([r_lo + 0.5 * (r_hi - r_lo), 0.0])
+    T = c + s * np.array([[-0.5, -0.4], [0.4, -0.3], [0.0, 0.5]])
+    assert np.all(np.hypot(*T.T) > r_lo) and np.all(np.hypot(*T.T) < r_hi)
+    area = 0.5 * abs(np.cross(T[1] - T[0], T[2] - T[0]))
+    Q = np.zeros((8, 2))
+    Q[:3] = T
+    res = np.zeros(N_RES)
+    integrate_local(Q, 3, delta, R, R, 10.0, sig0, h, g_r, T.copy(), T.copy(), res, 1.0, np.zeros(WORK))
+    tol = 1e-14 * (1.0 + np.hypot(*T.T).max() ** 2 / area)
+    assert res[LOAD] == pytest.approx(-sig0 * area, rel=tol)
+    np.testing.assert_allclose(res[P1:P1 + 3], -sig0 * area / 3, rtol=tol)
+    assert res[AREA] == pytest.approx(area if in_area else 0.0, rel=tol, abs=tol * area)
+    np.testing.assert_allclose(res[AREA1:AREA1 + 3], area / 3 if in_area else 0.0, rtol=tol, atol=tol * area)

@@ -2,6 +2,7 @@
 
 import math
 
+import numba
 import numpy as np
 import pytest
 
@@ -245,18 +246,28 @@ def test_friction_blocks_symmetric_psd_and_assembled_symmetric():
     st = cell_contact(x, faces, fb, kap, pairs, [1.0, 1.0], [0.3, 0.3], 0.3, 0.05,
                       lambda_n=lam_n, lambda_t=lam_t, fric=fr)
     M = fr.build()
-    assert len(M.pairs) == 9 * st.n_active
     B = M.blocks
     np.testing.assert_allclose(B, np.transpose(B, (0, 2, 1)), atol=1e-15)
     assert np.linalg.eigvalsh(B).min() > -1e-14 * np.abs(B).max()
-    # per triangle pair the 9 blocks add up to Λ^c = A^c[λn nnᵀ + λt(I − nnᵀ)] (Σ w_ik = 1)
+    # one block per node pair: the repeats of the face pairs are summed
+    key = np.sort(M.pairs, axis=1)
+    assert len(np.unique(key, axis=0)) == len(key) < 9 * st.n_active
+    # per triangle pair (alone) 9 blocks that add up to Λ^c = A^c[λn nnᵀ + λt(I − nnᵀ)]
+    # (Σ w_ik = 1); the merged matrix is the sum of the pairs' matrices
     act = np.nonzero(st.pair_state > 0)[0]
-    S = B.reshape(-1, 9, 3, 3).sum(1)
-    for k, p in enumerate(act[:20]):
-        tr = np.trace(S[k])
-        assert tr == pytest.approx(st.area[p] * (lam_n + 2 * lam_t), rel=1e-12)
-        ev = np.linalg.eigvalsh(S[k])
+    total = 0.0
+    for p in act:
+        one = FrictionBuilder(len(x))
+        cell_contact(x, faces, fb, kap, pairs[p:p + 1], [1.0, 1.0], [0.3, 0.3], 0.3, 0.05,
+                     lambda_n=lam_n, lambda_t=lam_t, fric=one)
+        Mp = one.build()
+        assert len(Mp.pairs) == 9
+        S = Mp.blocks.sum(0)
+        assert np.trace(S) == pytest.approx(st.area[p] * (lam_n + 2 * lam_t), rel=1e-12)
+        ev = np.linalg.eigvalsh(S)
         np.testing.assert_allclose(ev, st.area[p] * np.array([lam_t, lam_t, lam_n]), rtol=1e-10)
+        total = total + Mp.to_csr()
+    assert abs(M.to_csr() - total).max() < 1e-13 * abs(total).max()
     # pairs connect the two bodies only
     na = len(x) // 2
     assert np.all(M.pairs[:, 0] < na) and np.all(M.pairs[:, 1] >= na)
@@ -307,3 +318,30 @@ def test_icosphere_on_fine_flat_triangulated_body(w):
     s, a, c, P = md_state(d, 1 / (1 / R + kmin), Eh, w, 0.05, MODE_GEOMETRIC)
     assert F[: len(xs), 2].sum() == pytest.approx(P, rel=1e-2)
     np.testing.assert_allclose(F.sum(0), 0.0, atol=1e-13 * np.abs(F).sum())
+
+
+@pytest.mark.skipif(numba.config.NUMBA_NUM_THREADS < 2, reason="one core: the threaded pass has no second thread")
+@pytest.mark.parametrize("md_mode", ["local", "geometric"])
+def test_pair_forces_do_not_depend_on_the_number_of_threads(md_mode):
+    """The threaded pair pass (each pair its own rows, the scatter in pair order) gives the same
+    numbers, bit for bit, on one thread and on two."""
+    x, faces, fb = _two_spheres(642, 5.0, 0.1, seed=4, noise=0.01)
+    kap = triangle_curvature(x, faces)
+    pairs = find_pairs(x, faces, fb, 0.6)
+    out = []
+    before = numba.get_num_threads()
+    try:
+        for threads in (1, 2):
+            numba.set_num_threads(threads)
+            fr = FrictionBuilder(len(x))
+            area = np.zeros(len(x))
+            F, st = cell_contact_forces(x, faces, fb, kap, pairs, [1.0, 1.0], [0.3, 0.3], 0.3, 0.3,
+                                        lambda_n=2.0, lambda_t=0.5, fric=fr, node_area=area,
+                                        md_mode=md_mode, centroids=None)
+            M = fr.build()
+            out.append((F, area, st.pair_state, st.load, M.pairs, M.blocks))
+    finally:
+        numba.set_num_threads(before)
+    assert out[0][2].max() > 0 and len(pairs) > 2 * 64       # active pairs, several chunks
+    for a, b in zip(*out):
+        assert np.array_equal(a, b)
