@@ -448,15 +448,16 @@ class PairBuffers:
         self.keys = np.full(1, -1, np.int64)     # the node-pair hash of _scatter_pairs (all −1)
         self.slot = np.empty(1, np.int64)
 
-    def table(self, n_pairs: int):
-        """The node-pair hash of :func:`_scatter_pairs` for up to n_pairs active face pairs."""
+    def table(self, n_active: int):
+        """The node-pair hash of :func:`_scatter_pairs` for n_active active face pairs (at most
+        9 node pairs each, at most half full): views of the smallest power-of-two length."""
         size = 1
-        while size < 18 * n_pairs:
+        while size < 18 * n_active:
             size *= 2
         if self.keys.shape[0] < size:
             self.keys = np.full(size, -1, np.int64)
             self.slot = np.empty(size, np.int64)
-        return self.keys, self.slot
+        return self.keys[:size], self.slot[:size]
 
     def get(self, n_faces: int, n_pairs: int):
         if self.S.shape[0] != n_faces:
@@ -558,7 +559,7 @@ def cell_contact(x, faces, face_body, kappa_face, pairs, E_body, nu_body, w, h0,
             quadrature_code(quadrature), out, rec, kappa_face, float(kappa_min), done, axes, use_axes)
     done[:] = False
     _eval_pairs_threads(get_num_threads(), *args)
-    keys, slot = buffers.table(P)
+    keys, slot = buffers.table(int(np.count_nonzero(out[:, 0] > 0.0)))
     fr_pairs, fr_blocks, state, active = _scatter_pairs(faces, pairs, out, rec, float(lambda_n), float(lambda_t),
                                                         mode, float(dt_stiff), F, node_area, node_normal,
                                                         keys, slot)

@@ -393,7 +393,8 @@ def test_outside_the_overlap_the_integrals_are_exact(R, delta, g_lo, g_hi, in_ar
     c = np.array([r_lo + 0.5 * (r_hi - r_lo), 0.0])
     T = c + s * np.array([[-0.5, -0.4], [0.4, -0.3], [0.0, 0.5]])
     assert np.all(np.hypot(*T.T) > r_lo) and np.all(np.hypot(*T.T) < r_hi)
-    area = 0.5 * abs(np.cross(T[1] - T[0], T[2] - T[0]))
+    e1, e2 = T[1] - T[0], T[2] - T[0]
+    area = 0.5 * abs(e1[0] * e2[1] - e1[1] * e2[0])
     Q = np.zeros((8, 2))
     Q[:3] = T
     res = np.zeros(N_RES)
