@@ -179,13 +179,13 @@ NREC = R_RES + N_RES
 
 @njit
 def _eval_pairs(c0, cstep, x, faces, face_body, S, pairs, E_body, nu_body, w_mat, h0, kappa_rep, mode,
-                quad, pair_out, rec, kappa, kappa_min, done, axes, use_axes):
-    """The pairs of chunks c0, c0 + cstep, … (CHUNK consecutive pairs each): pair_out[p] (zero for a pair without contact) and, for an
-    active pair, rec[p] = [n, t1, t2, ∇z_α, ∇z_β, res] (the pair frame, the flat triangles' slopes
-    of the local law and the integrals, :mod:`.slots`). The sphere table S is filled on first use
-    of a face (done[f] cleared by the caller; :func:`_eval_pairs_threads` fills it first). With
-    ``use_axes`` (local law) the pair frame n is axes[A, B] (unit, from body A to body B) instead
-    of the line of the spheres' centres."""
+                quad, pair_out, rec, axes, use_axes):
+    """The pairs of chunks c0, c0 + cstep, … (CHUNK consecutive pairs each): pair_out[p] (zero
+    for a pair without contact) and, for an active pair, rec[p] = [n, t1, t2, ∇z_α, ∇z_β, res]
+    (the pair frame, the flat triangles' slopes of the local law and the integrals,
+    :mod:`.slots`). S: the sphere table of every face of a pair (:func:`face_sphere_into`, filled
+    by :func:`_eval_pairs_threads`). With ``use_axes`` (local law) the pair frame n is axes[A, B]
+    (unit, from body A to body B) instead of the line of the spheres' centres."""
     T1 = np.empty((3, 2))
     T2 = np.empty((3, 2))
     C1 = np.empty((3, 2))
@@ -216,12 +216,6 @@ def _eval_pairs(c0, cstep, x, faces, face_body, S, pairs, E_body, nu_body, w_mat
             Bb = face_body[fb]
             if A == Bb:
                 continue
-            if not done[fa]:
-                face_sphere_into(x, faces, fa, kappa, kappa_min, S)
-                done[fa] = True
-            if not done[fb]:
-                face_sphere_into(x, faces, fb, kappa, kappa_min, S)
-                done[fb] = True
             dx = S[fb, 0] - S[fa, 0]
             dy = S[fb, 1] - S[fa, 1]
             dz = S[fb, 2] - S[fa, 2]
@@ -309,9 +303,10 @@ def _eval_pairs(c0, cstep, x, faces, face_body, S, pairs, E_body, nu_body, w_mat
 def _eval_pairs_threads(T, x, faces, face_body, S, pairs, E_body, nu_body, w_mat, h0, kappa_rep, mode,
                         quad, pair_out, rec, kappa, kappa_min, done, axes, use_axes):
     """:func:`_eval_pairs` over all pairs on T of numba's threads: the sphere table of every face
-    of a pair first, then the pairs in chunks of CHUNK dealt to the threads in turn (the active
-    pairs of a contact come in runs; a chunk keeps each thread's rows apart in memory). Each pair writes only its own rows, so the result does not depend on
-    the number of threads."""
+    of a pair first (done: a caller-cleared mark per face), then the pairs in chunks of CHUNK
+    dealt to the threads in turn (the active pairs of a contact come in runs; a chunk keeps each
+    thread's rows apart in memory). Each pair writes only its own rows, so the result does not
+    depend on the number of threads."""
     for p in range(pairs.shape[0]):
         done[pairs[p, 0]] = True
         done[pairs[p, 1]] = True
@@ -320,7 +315,7 @@ def _eval_pairs_threads(T, x, faces, face_body, S, pairs, E_body, nu_body, w_mat
             face_sphere_into(x, faces, f, kappa, kappa_min, S)
     for t in prange(T):
         _eval_pairs(t, T, x, faces, face_body, S, pairs, E_body, nu_body, w_mat, h0, kappa_rep, mode,
-                    quad, pair_out, rec, kappa, kappa_min, done, axes, use_axes)
+                    quad, pair_out, rec, axes, use_axes)
 
 
 @njit
