@@ -19,6 +19,7 @@ import json
 import math
 import os
 import subprocess
+import warnings
 from collections.abc import Iterable
 from datetime import datetime, timezone
 from functools import lru_cache
@@ -210,15 +211,26 @@ class PartStore:
 
     def write(self, row: dict[str, Any], units: dict[str, str], meta: dict[str, Any],
               tables: dict[str, Any] | None = None) -> Path:
+        """Write one point: its curves to ``tables/<key>/<name>.parquet``, then its row part. A curve
+        that cannot be stored does not lose the row: the row's metadata names it and the error
+        (``table_errors``), ``tables/<key>/<name>.error.txt`` holds the error, and a warning says so."""
         key = row["key"]
+        errors = {}
         for name, df in (tables or {}).items():
+            folder = self.root / "tables" / key
             try:
                 t = pa.Table.from_pandas(df, preserve_index=False)
                 t = t.replace_schema_metadata({**(t.schema.metadata or {}), UNITS_KEY: json.dumps(
                     column_units(name, df.columns, units), ensure_ascii=False).encode()})
-                write_atomic(t, self.root / "tables" / key / f"{name}.parquet")
-            except Exception:  # a curve that cannot be stored must not lose the row
-                pass
+                write_atomic(t, folder / f"{name}.parquet")
+            except Exception as e:  # noqa: BLE001 (recorded, never lost silently)
+                errors[name] = f"{type(e).__name__}: {e}"
+                folder.mkdir(parents=True, exist_ok=True)
+                (folder / f"{name}.error.txt").write_text(errors[name] + "\n")
+                warnings.warn(f"point {key}: table {name!r} not stored ({errors[name]}); the row is kept",
+                              stacklevel=2)
+        if errors:
+            meta = {**meta, "table_errors": errors}
         path = self.path(key)
         write_atomic(build_table(row, units, meta), path)
         return path
@@ -235,7 +247,7 @@ class PartStore:
 
 
 #: metadata of one part that describes that point only (not kept in a compacted table)
-PER_POINT_META = ("grid_index",)
+PER_POINT_META = ("grid_index", "table_errors")
 
 
 def concat_parts(tables: list[pa.Table]) -> pa.Table:

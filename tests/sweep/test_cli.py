@@ -305,6 +305,28 @@ def test_results_keep_counts_and_units(finished, tmp_path):
     assert column_units("curve", curve.columns, units) == {"t": "s", "dP": "kPa", "L_p": "um", "flag": ""}
 
 
+def test_a_curve_that_cannot_be_stored_keeps_its_row_and_says_why(tmp_path):
+    """A point's curve that Parquet cannot take (a column of mixed objects) is not dropped
+    silently: the row is written, its metadata and an .error.txt name the curve and the error,
+    and a warning says so; the point's other curves are stored."""
+    import json
+
+    from cellshell.sweep.store import META_KEY, PartStore
+
+    good = pd.DataFrame({"t": [0.0, 0.1], "F": [0.0, 1.0]})
+    bad = pd.DataFrame({"t": [0.0, 0.1], "what": [object(), 1.5]})
+    store = PartStore(tmp_path)
+    with pytest.warns(UserWarning, match="table 'bad' not stored"):
+        path = store.write({"key": "k", "index": 0, "repeat": 0, "experiment": "x", "status": "ok"},
+                           {"t": "s"}, {"grid_index": [0]}, tables={"good": good, "bad": bad})
+    meta = json.loads(pq.read_table(path).schema.metadata[META_KEY])
+    assert set(meta["table_errors"]) == {"bad"} and meta["grid_index"] == [0]
+    err = (tmp_path / "tables" / "k" / "bad.error.txt").read_text()
+    assert err.startswith(meta["table_errors"]["bad"].split(":")[0])
+    assert (tmp_path / "tables" / "k" / "good.parquet").is_file()
+    assert not (tmp_path / "tables" / "k" / "bad.parquet").exists()
+
+
 def test_dpa_of_old_samples_is_not_drawn_on_a_new_surface(tmp_path, app, registry):
     """isosurface redone with other samples: a warning names the old DPA folder, a dpa run into
     it is refused (another sweep) and plot surface refuses to mix the two."""
