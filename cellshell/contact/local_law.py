@@ -267,7 +267,7 @@ def integrate_local(Q, nQ, delta, R, Rs, E, sig0, h, g_r, T1, T2, res, sign, wk)
     # outside the overlap (0 ≤ g < h − g_r/2) every G is linear in u = r²: G = A + B·u, with the
     # adhesion's S(g) = g_r/2 + g and the area's R̂(min(g, h/2) + δ) (:func:`_cumulative4`); the
     # repulsion and stiffness are their constants Gc0, Gc3 there. Pieces there are integrated
-    # in closed form (h_e∫G/u dl = A·Δφ + B·h_e·l, ∫G dl = A·l + B·∫u dl).
+    # in closed form.
     u0 = br[1] if br[1] > 0.0 else 0.0        # g = 0
     a1 = -sig0 * R * (0.5 * g_r - delta - Sd)
     b1 = -0.5 * sig0
@@ -287,41 +287,28 @@ def integrate_local(Q, nQ, delta, R, Rs, E, sig0, h, g_r, T1, T2, res, sign, wk)
             tm = t0 + 0.5 * dt
             um = (px + tm * dx) ** 2 + (py + tm * dy) ** 2
             lp = dt * Le
-            if u0 <= um < u_out:
-                # outside the overlap: G = A + B·u exactly (above)
+            if um >= u0:
+                # outside the overlap every G = A + B·u exactly (above; beyond u_out all four are
+                # constant): h_e∫G/u dl = A·Δφ + B·h_e·l, ∫ν G dl = ν(A·l + B·∫u dl)
+                if um >= u_out:
+                    adh_a, adh_b, area_a, area_b = Gc1, 0.0, Gc2, 0.0
+                elif um < br[2]:
+                    adh_a, adh_b, area_a, area_b = a1, b1, 0.0, 0.5     # area R̂(g + δ) = u/2
+                else:
+                    adh_a, adh_b, area_a, area_b = a1, b1, a2B, 0.0
                 dphi = subtended_angle(px, py, dx, dy, t0, t0 + dt)
                 t1 = t0 + dt
                 Ju = Le * ((px * px + py * py) * dt + (px * dx + py * dy) * (t1 * t1 - t0 * t0)
                            + (dx * dx + dy * dy) * (t1 * t1 * t1 - t0 * t0 * t0) / 3.0)
-                if um < br[2]:
-                    a2, b2 = 0.0, 0.5                  # R̂(g + δ) = u/2
-                else:
-                    a2, b2 = a2B, 0.0
                 I00 += Gc0 * dphi
                 I01 += nux * Gc0 * lp
                 I02 += nuy * Gc0 * lp
-                I10 += a1 * dphi + b1 * he * lp
-                I11 += nux * (a1 * lp + b1 * Ju)
-                I12 += nuy * (a1 * lp + b1 * Ju)
-                I20 += a2 * dphi + b2 * he * lp
-                I21 += nux * (a2 * lp + b2 * Ju)
-                I22 += nuy * (a2 * lp + b2 * Ju)
-                I30 += Gc3 * dphi
-                I31 += nux * Gc3 * lp
-                I32 += nuy * Gc3 * lp
-                continue
-            if um >= u_out:
-                # G constant: h_e∫dl/r² is the subtended angle, ∫ν G dl = ν G·length
-                dphi = subtended_angle(px, py, dx, dy, t0, t0 + dt)
-                I00 += Gc0 * dphi
-                I01 += nux * Gc0 * lp
-                I02 += nuy * Gc0 * lp
-                I10 += Gc1 * dphi
-                I11 += nux * Gc1 * lp
-                I12 += nuy * Gc1 * lp
-                I20 += Gc2 * dphi
-                I21 += nux * Gc2 * lp
-                I22 += nuy * Gc2 * lp
+                I10 += adh_a * dphi + adh_b * he * lp
+                I11 += nux * (adh_a * lp + adh_b * Ju)
+                I12 += nuy * (adh_a * lp + adh_b * Ju)
+                I20 += area_a * dphi + area_b * he * lp
+                I21 += nux * (area_a * lp + area_b * Ju)
+                I22 += nuy * (area_a * lp + area_b * Ju)
                 I30 += Gc3 * dphi
                 I31 += nux * Gc3 * lp
                 I32 += nuy * Gc3 * lp
