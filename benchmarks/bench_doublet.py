@@ -6,16 +6,18 @@ Two Table 1 cells (``configs/adhere.yaml``, 2×2562 vertices by default) adhere 
 the same calls :class:`cellshell.contact.term.CellCellContact` and
 :class:`cellshell.solver.integrate.Simulation` make, so the parts add up to the step:
 "checks" are the step's F_max, v_max and velocity-reversal test (``Simulation.velocities`` /
-``step``), whose numpy reductions go through BLAS.
+``step``, the fused passes of :mod:`cellshell.solver.integrate`). The PCG starts where the step
+starts it (``Simulation.warm_start``).
 
 Baseline in the same run: every step the same system is also solved by the block-form PCG
 (:func:`cellshell.solver.pcg.pcg_kernel` on the concatenated blocks, the solver before the
 solver form of :mod:`cellshell.solver.pcg`), printed with the ratio and the largest velocity
-difference (rounding). ``--cpu`` times thread CPU instead of wall clock
-(steadier when other jobs share the cores).
+difference (rounding). ``--cpu`` times thread CPU instead of wall clock (steadier when other
+jobs share the cores; one numba thread only, since it counts the main thread).
 
-Run:  python benchmarks/bench_doublet.py [--vertices 2562] [--settle 1.0] [--steps 300] [--model local]
-(prints ms per step; numba compiles on the first call and is cached afterwards)
+Run:  NUMBA_NUM_THREADS=1 python benchmarks/bench_doublet.py [--vertices 2562] [--settle 1.0] [--steps 300] [--model local]
+(prints ms per step; numba compiles on the first call and is cached afterwards; the contact's
+pair pass runs on NUMBA_NUM_THREADS threads, default one per core)
 """
 
 from __future__ import annotations
