@@ -12,7 +12,9 @@ starts it (``Simulation.warm_start``).
 Baseline in the same run: every step the same system is also solved by the block-form PCG
 (:func:`cellshell.solver.pcg.pcg_kernel` on the concatenated blocks, the solver before the
 solver form of :mod:`cellshell.solver.pcg`), printed with the ratio and the largest velocity
-difference (rounding). ``--cpu`` times thread CPU instead of wall clock (steadier when other
+difference (rounding). With more than one numba thread, the contact forces of the last state
+are also timed on one thread against all, alternated (the baseline of the threaded pair pass),
+with a check that the forces are identical. ``--cpu`` times thread CPU instead of wall clock (steadier when other
 jobs share the cores; one numba thread only, since it counts the main thread).
 
 Run:  NUMBA_NUM_THREADS=1 python benchmarks/bench_doublet.py [--vertices 2562] [--settle 1.0] [--steps 300] [--model local]
@@ -118,6 +120,26 @@ def main() -> None:
     print(f"  {'total':23s} {1e3 * total / n:7.3f} ms per step (target ≤ 4 ms)")
     print(f"  baseline PCG (block form, same systems): {1e3 * t_ref / n:.3f} ms, {cg_ref / n:.1f} iterations; "
           f"ours {t_ref / max(T['PCG'], 1e-300):.2f}x faster, velocities equal to {dv_ref:.1e} (relative)")
+    threads = numba.get_num_threads()
+    if threads > 1:
+        # baseline of the threaded pair pass: the contact forces of the last state on one thread
+        # against all, alternated batch by batch (minimum over the batches), and their forces
+        x = st.x
+        pairs, kappa = contact.candidates(x)
+        best, forces = {}, {}
+        for _ in range(10):
+            for k in (1, threads):
+                numba.set_num_threads(k)
+                r0 = clk()
+                for _ in range(10):
+                    F = np.zeros_like(x)
+                    contact.forces(x, F, sim.friction_builder(len(x)), pairs, kappa)
+                best[k] = min(best.get(k, np.inf), (clk() - r0) / 10)
+                forces[k] = F
+        numba.set_num_threads(threads)
+        print(f"  contact forces of the last state: {1e3 * best[threads]:.3f} ms on {threads} threads, "
+              f"{1e3 * best[1]:.3f} ms on one ({best[1] / best[threads]:.2f}x), forces "
+              f"{'identical' if np.array_equal(forces[1], forces[threads]) else 'DIFFERENT'}")
 
 
 if __name__ == "__main__":
