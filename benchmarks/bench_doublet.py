@@ -14,8 +14,9 @@ Baseline in the same run: every step the same system is also solved by the block
 solver form of :mod:`cellshell.solver.pcg`), printed with the ratio and the largest velocity
 difference (rounding). With more than one numba thread, the contact forces of the last state
 are also timed on one thread against all, alternated (the baseline of the threaded pair pass),
-with a check that the forces are identical. ``--cpu`` times thread CPU instead of wall clock (steadier when other
-jobs share the cores; one numba thread only, since it counts the main thread).
+with a check that the forces are identical. ``--cpu`` times thread CPU instead of wall clock
+(steadier when other jobs share the cores; one numba thread only, since it counts the main
+thread).
 
 Run:  NUMBA_NUM_THREADS=1 python benchmarks/bench_doublet.py [--vertices 2562] [--settle 1.0] [--steps 300] [--model local]
 (prints ms per step; numba compiles on the first call and is cached afterwards; the contact's
