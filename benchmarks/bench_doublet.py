@@ -7,7 +7,7 @@ the same calls :class:`cellshell.contact.term.CellCellContact` and
 :class:`cellshell.solver.integrate.Simulation` make, so the parts add up to the step:
 "checks" are the step's F_max, v_max and velocity-reversal test (``Simulation.velocities`` /
 ``step``, the fused passes of :mod:`cellshell.solver.integrate`). The PCG starts where the step
-starts it (``Simulation.warm_start``).
+starts it (``Simulation.warm_start``, :func:`cellshell.solver.integrate.secant_guess`).
 
 Baseline in the same run: every step the same system is also solved by the block-form PCG
 (:func:`cellshell.solver.pcg.pcg_kernel` on the concatenated blocks, the solver before the
@@ -33,7 +33,7 @@ import numpy as np
 
 from cellshell.config import load_config
 from cellshell.experiments.adhere import setup_doublet
-from cellshell.solver.integrate import Simulation, State, _max_norm2
+from cellshell.solver.integrate import Simulation, State, _max_norm2, secant_guess
 from cellshell.solver.pcg import pcg, pcg_kernel
 
 
@@ -65,6 +65,7 @@ def main() -> None:
     n_pairs = n_active = cg = 0
     t_ref = dv_ref = 0.0
     cg_ref = 0
+    v_prev, dt_prev = st.v, 0.0          # the step's warm start (Simulation.warm_start)
     t_all = clk()
     for _ in range(args.steps):
         x = st.x
@@ -81,9 +82,9 @@ def main() -> None:
         t3 = clk()
         L = fb.build()
         t4 = clk()
-        v0 = 0.0 * st.v if args.cold else sim.warm_start(st)
+        v0 = 0.0 * st.v if args.cold else secant_guess(st.v, v_prev, st.dt, dt_prev)
         v, it, _ = pcg(L, F, v0, sim.F_res, sim.max_cg_iter)
-        sim._last = (v, st.v, st.dt)
+        v_prev, dt_prev = st.v, st.dt
         t5 = clk()
         # the step's checks (Simulation.velocities and .step)
         F2, _ = _max_norm2(F)

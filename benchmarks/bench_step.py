@@ -56,7 +56,7 @@ from cellshell.mesh.geometry import add_mixed_area
 from cellshell.mesh.vec import cross, dot, sub
 from cellshell.model import make_cell
 from cellshell.solver.friction import FrictionMatrix
-from cellshell.solver.integrate import WARM_SECANT, Simulation, State
+from cellshell.solver.integrate import Simulation, State, secant_guess
 from cellshell.solver.pcg import SolverForm, _block_jacobi, pcg, pcg_kernel, pcg_parts
 
 tt = time.thread_time
@@ -187,7 +187,7 @@ def bench(n: int, steps: int, F_res: float | None) -> None:
     its_split = 0
     # ours starts each PCG where Simulation.warm_start does (the secant of the last two
     # velocities), the baseline from the last velocity (the solver before)
-    guess = [states[0].v] + [b.v + (WARM_SECANT * b.dt / a.dt) * (b.v - a.v) for a, b in zip(states, states[1:])]
+    guess = [states[0].v] + [secant_guess(b.v, a.v, b.dt, a.dt) for a, b in zip(states, states[1:])]
     for s, g in zip(_warm(states), guess):
         t0 = tt()
         F = np.zeros_like(s.x)

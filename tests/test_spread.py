@@ -60,8 +60,8 @@ def _sessile(ratio, g=0.4):
 @pytest.mark.slow
 def test_liquid_cell_on_a_plane_reaches_the_young_dupre_truncated_sphere():
     """Young–Dupré on a rigid plane, cos θ = 1 − w/γ at conserved volume, at 60° and 76° within
-    3 % at 642 vertices (measured 1.013 and 1.003; with ``contact.cap_limit: null`` 0.995 and
-    0.981). Shallow contacts are widened by the range h = 0.9 µm (1.09 at 29°) and are not held."""
+    3 % at 642 vertices. Shallow contacts are widened by the range h = 0.9 µm and are not held
+    to it (docs/validation.md, "The caps at the contact line")."""
     ratios = (0.75, 0.5)
     for r, (Rc, ref) in zip(ratios, Parallel(n_jobs=2)(delayed(_sessile)(r) for r in ratios)):
         assert Rc == pytest.approx(ref, rel=0.03), (r, Rc, ref)

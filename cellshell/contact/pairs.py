@@ -78,6 +78,7 @@ from cellshell.contact.local_law import (COS_MIN, MODE_LOCAL, gap_add_triangle, 
 from cellshell.contact.maugis_dugdale import MODE_FULL, MODE_GEOMETRIC, STATE_NONE
 from cellshell.contact.polygon import ccw_copy, frame_into, heights_into, project
 from cellshell.contact.region import quadrature_code
+from cellshell.node_pairs import clear_pairs, pair_slot
 from cellshell.contact.slots import ABS1, ABS2, AREA, AREA1, AREA2, LOAD, N_RES, P1, P2, STIFF
 
 N_SPHERE = 14   # columns of the per-face sphere table, see face_sphere_into
@@ -325,8 +326,8 @@ def _scatter_pairs(faces, pairs, pair_out, rec, lam_n, lam_t, mode, dt_stiff, F,
     fr_blocks (U, 3, 3), state (P,) int64, active (K,)). Each of the 9 node pairs (i ∈ α, k ∈ β)
     of an active pair adds w_ik·Λ^c; a node pair that recurs in other face pairs (~6× in a
     flattened contact) is one block, its sums in pair order, numbered by first occurrence (an
-    open-addressing hash on the node pair, keys and slot: caller-owned tables of a power-of-two
-    length ≥ 18K, keys all −1 on entry and on return). (k, i) counts as (i, k): the blocks are
+    open-addressing hash of :mod:`cellshell.node_pairs`, keys and slot: caller-owned tables of a
+    power-of-two length ≥ 18K, keys all −1 on entry and on return). (k, i) counts as (i, k): the blocks are
     symmetric. The arithmetic of :func:`.local_law.add_face_forces` (local law) and of S5–S6
     (sphere model), written out on the rows of rec."""
     npairs = pairs.shape[0]
@@ -339,7 +340,6 @@ def _scatter_pairs(faces, pairs, pair_out, rec, lam_n, lam_t, mode, dt_stiff, F,
     active = np.empty(K, np.int64)
     fr_pairs = np.empty((9 * K, 2), np.int64)
     fr_blocks = np.empty((9 * K, 3, 3))
-    mask = keys.shape[0] - 1
     nn_ = F.shape[0]
     B = np.empty((3, 3))
     mu = np.empty(6)
@@ -403,13 +403,8 @@ def _scatter_pairs(faces, pairs, pair_out, rec, lam_n, lam_t, mode, dt_stiff, F,
                 k = faces[fb, u]
                 a = i if i < k else k
                 b = k if i < k else i
-                key = a * nn_ + b
-                h = ((key * 2654435761) >> 7) & mask
-                while keys[h] != key and keys[h] >= 0:
-                    h = (h + 1) & mask
-                if keys[h] < 0:
-                    keys[h] = key
-                    slot[h] = U
+                q, new = pair_slot(keys, slot, a, b, nn_, U)
+                if new:
                     fr_pairs[U, 0] = a
                     fr_pairs[U, 1] = b
                     for rr in range(3):
@@ -417,17 +412,10 @@ def _scatter_pairs(faces, pairs, pair_out, rec, lam_n, lam_t, mode, dt_stiff, F,
                             fr_blocks[U, rr, v] = wik * B[rr, v]
                     U += 1
                 else:
-                    q = slot[h]
                     for rr in range(3):
                         for v in range(3):
                             fr_blocks[q, rr, v] += wik * B[rr, v]
-    for q in range(U):                  # leave the table empty for the next call
-        a = fr_pairs[q, 0]
-        key = a * nn_ + fr_pairs[q, 1]
-        h = ((key * 2654435761) >> 7) & mask
-        while keys[h] != key:
-            h = (h + 1) & mask
-        keys[h] = -1
+    clear_pairs(keys, fr_pairs, U, nn_)          # leave the table empty for the next call
     return fr_pairs[:U], fr_blocks[:U], state, active
 
 
@@ -439,7 +427,6 @@ class PairBuffers:
         self.S = np.empty((0, N_SPHERE))
         self.done = np.empty(0, np.bool_)
         self.rec = np.empty((0, NREC))
-        self.out = np.empty((0, 6))
         self.keys = np.full(1, -1, np.int64)     # the node-pair hash of _scatter_pairs (all −1)
         self.slot = np.empty(1, np.int64)
 

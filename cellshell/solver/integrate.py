@@ -59,6 +59,14 @@ BACKOFF_STEPS = 5    # adaptive: consecutive reversals that halve and cap the st
 CAP_GROWTH = 1.01    # adaptive: growth per step of the step's stability cap
 
 
+def secant_guess(v, v_prev, dt, dt_prev):
+    """v + WARM_SECANT·(dt/dt_prev)·(v − v_prev) (µm/s): the PCG's first guess for the step after
+    velocities v_prev and v taken dt_prev and dt (s) apart; v itself when dt_prev ≤ 0."""
+    if dt_prev <= 0.0:
+        return v
+    return v + (WARM_SECANT * dt / dt_prev) * (v - v_prev)
+
+
 @njit
 def _dot_norms(a, b):
     """(a·b, a·a, b·b) of two (N, 3) arrays, in one pass. Not np.vdot / np.linalg.norm: those go
@@ -187,9 +195,9 @@ class Simulation:
         warm start's dead band, :mod:`cellshell.solver.pcg`) adds WARM_SECANT × the last change,
         a geometric series that stays bounded because WARM_SECANT < 1."""
         last = self._last
-        if last is None or last[0] is not state.v or last[1].shape != state.v.shape or last[2] <= 0.0:
+        if last is None or last[0] is not state.v or last[1].shape != state.v.shape:
             return state.v
-        return state.v + (WARM_SECANT * state.dt / last[2]) * (state.v - last[1])
+        return secant_guess(state.v, last[1], state.dt, last[2])
 
     def step(self, state: State) -> State:
         """One step x(t + Δt) = x(t) + Δt·v: forward Euler (S29) with Λ·v = F(x), or linearly

@@ -24,6 +24,7 @@ from __future__ import annotations
 import numpy as np
 
 from cellshell._numba import njit
+from cellshell.node_pairs import pair_slot
 from cellshell.solver.friction import FrictionMatrix
 
 
@@ -162,14 +163,14 @@ def _distinct(pairs, n):
 def _merge_pairs(pairs, blocks, n):
     """Sum the blocks of repeated node pairs ((j, i) with block B counts as (i, j) with Bᵀ: the
     same Λ). Returns (pairs (U, 2), blocks (U, 3, 3)) in the order of first occurrence, each sum
-    in input order (open-addressing hash on the node pair: one pass, blocks read in order)."""
+    in input order (the node-pair hash of :mod:`cellshell.node_pairs`: one pass, blocks read in
+    order)."""
     P = pairs.shape[0]
     size = 1
     while size < 2 * P:
         size *= 2
-    mask = size - 1
     keys = np.full(size, -1, np.int64)
-    slot = np.empty(size, np.int32)
+    slot = np.empty(size, np.int64)
     upairs = np.empty((P, 2), np.int64)
     ublocks = np.empty((P, 3, 3))
     U = 0
@@ -178,38 +179,18 @@ def _merge_pairs(pairs, blocks, n):
         sw = j < i
         a = j if sw else i
         b = i if sw else j
-        key = a * n + b
-        h = ((key * 2654435761) >> 7) & mask
-        while True:
-            kk = keys[h]
-            if kk == key or kk < 0:
-                break
-            h = (h + 1) & mask
-        if kk < 0:
-            keys[h] = key
-            u = U
+        u, new = pair_slot(keys, slot, a, b, n, U)
+        if new:
             U += 1
-            slot[h] = u
             upairs[u, 0] = a
             upairs[u, 1] = b
-            if sw:
-                for r in range(3):
-                    for c in range(3):
-                        ublocks[u, r, c] = blocks[p, c, r]
-            else:
-                for r in range(3):
-                    for c in range(3):
-                        ublocks[u, r, c] = blocks[p, r, c]
+            for r in range(3):
+                for c in range(3):
+                    ublocks[u, r, c] = blocks[p, c, r] if sw else blocks[p, r, c]
         else:
-            u = slot[h]
-            if sw:
-                for r in range(3):
-                    for c in range(3):
-                        ublocks[u, r, c] += blocks[p, c, r]
-            else:
-                for r in range(3):
-                    for c in range(3):
-                        ublocks[u, r, c] += blocks[p, r, c]
+            for r in range(3):
+                for c in range(3):
+                    ublocks[u, r, c] += blocks[p, c, r] if sw else blocks[p, r, c]
     return upairs[:U], ublocks[:U]
 
 
